@@ -376,8 +376,11 @@ class Replay:
     until: int
 
 
-def replay(capture: Capture, until: int | None = None) -> Replay:
-    """Re-execute the capture on a fresh device up to and including event ``until``."""
+def replay(capture: Capture, until: int | None = None, *, observer: Any = None) -> Replay:
+    """Re-execute the capture on a fresh device up to and including event ``until``.
+
+    ``observer`` (the pixel history's) is told ``start(device, context, objects)`` once, then
+    ``before(event)`` and ``after(event)`` around every event."""
     from ..pipeline.context import create_device
 
     dev, ctx = create_device()
@@ -386,18 +389,28 @@ def replay(capture: Capture, until: int | None = None) -> Replay:
     last = len(capture.events) - 1 if until is None else int(until)
     if not -1 <= last < len(capture.events):
         raise CaptureError(f"event {until} does not exist (the capture has {len(capture.events)} events)")
+    if observer is not None:
+        observer.start(dev, ctx, objects)
     for ev in capture.events[: last + 1]:
-        target = dev if ev.target == "device" else ctx
-        args = [dec(a) for a in ev.args]
-        kwargs = {k: dec(v) for k, v in ev.kwargs.items()}
-        if ev.call == "_restore_contents":
-            res, sub, raw = args
-            _write_back(res, sub, raw)
-            continue
-        result = getattr(target, ev.call)(*args, **kwargs)
-        if ev.result is not None:
-            objects[ev.result] = result
+        if observer is not None:
+            observer.before(ev)
+        _execute(ev, dev, ctx, dec, objects)
+        if observer is not None:
+            observer.after(ev)
     return Replay(dev, ctx, objects, last)
+
+
+def _execute(ev: Event, dev: Any, ctx: Any, dec: _Decoder, objects: dict[int, Any]) -> None:
+    target = dev if ev.target == "device" else ctx
+    args = [dec(a) for a in ev.args]
+    kwargs = {k: dec(v) for k, v in ev.kwargs.items()}
+    if ev.call == "_restore_contents":
+        res, sub, raw = args
+        _write_back(res, sub, raw)
+        return
+    result = getattr(target, ev.call)(*args, **kwargs)
+    if ev.result is not None:
+        objects[ev.result] = result
 
 
 def _write_back(res: Any, sub: int, raw: np.ndarray) -> None:

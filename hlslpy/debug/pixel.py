@@ -4,7 +4,9 @@
 again with a probe that records, for every quad covering (x, y), the interpolated inputs the
 rasterizer produced for its 4 lanes (in rasterization order: primitive order), then re-runs
 only those quads with the traced shader variant.  Each result is a ShaderTrace of the quad,
-with ``lane`` the pixel's lane, so the debugger shows the pixel and its helper lanes.
+with ``lane`` the pixel's lane, so the debugger shows the pixel and its helper lanes.  The same
+draw runs with the pixel history's recorder (hlslpy.debug.history), so every fragment also
+says what the output merger did with it (``outcome``: depth/stencil tests, blend, written).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from .capture import Capture, CaptureError, replay
+from .history import FragmentOutcome, _DrawRecorder
 from .trace import ShaderTrace, trace_run
 
 
@@ -27,6 +30,13 @@ class Fragment:
     covered: bool
     inputs: dict[str, np.ndarray]
     trace: ShaderTrace | None = None
+    #: what the output merger did with it (None for a helper lane)
+    outcome: FragmentOutcome | None = None
+
+    @property
+    def survived(self) -> bool | None:
+        """Passed the depth and stencil tests and was not discarded (None: a helper lane)."""
+        return None if self.outcome is None else self.outcome.survived
 
 
 @dataclass
@@ -78,13 +88,20 @@ def trace_pixel(capture: Capture, event_id: int, x: int, y: int) -> PixelTrace:
         raise CaptureError(f"event {event_id} is {ev.name}, not a draw; pixel traces need a Draw* event")
     r = replay(capture, until=event_id - 1)
     probe = PixelProbe(int(x), int(y))
+    recorder = _DrawRecorder(int(x), int(y), event_id)
     r.context.state.probe = probe
+    r.context.state.history = recorder
     try:
         from .capture import _Decoder
         dec = _Decoder(capture, r.objects)
         getattr(r.context, ev.call)(*[dec(a) for a in ev.args], **{k: dec(v) for k, v in ev.kwargs.items()})
     finally:
         r.context.state.probe = None
+        r.context.state.history = None
+    # both saw the quads at the pixel in rasterization order; the recorder also without a PS
+    if probe.fragments:
+        for f, ln in zip(probe.fragments, recorder.lanes, strict=True):
+            f.outcome = ln.outcome
     for f in probe.fragments:
         if f.covered:
             f.trace = trace_run(probe.shader, f.inputs, quads=True, lane=f.lane,

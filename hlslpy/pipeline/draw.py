@@ -184,6 +184,9 @@ class PipelineState:
     #: the debugger's pixel probe (hlslpy.debug.pixel): records the pixel-shader inputs of every
     #: quad that covers one pixel; None in normal draws
     probe: Any = None
+    #: the debugger's pixel history (hlslpy.debug.history): sees the fragments of one pixel
+    #: through the output merger; None in normal draws
+    history: Any = None
 
 
 @dataclass(frozen=True)
@@ -663,7 +666,8 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
     # ---- pixel shader (16) and output merger (17), chunk by chunk ---------------------------------
     early = pss is not None and pss.early
     hsr = None
-    if hidden_surface_removal and slice_of is None and depth_range is None:
+    history = state.history
+    if hidden_surface_removal and history is None and slice_of is None and depth_range is None:
         hsr = _Visibility.create(pss, targets.colors(0), targets.depth(0), om_state)
     order = 0
     try:
@@ -683,12 +687,16 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
             parts = _slice_lanes(None if slice_of is None else slice_of[src])
             colors: list[np.ndarray | None] = []
             depth_out = coverage_out = None
+            if history is not None:
+                history.rasterized(fr, geo.prim_id[src], cov, order,
+                                   None if slice_of is None else slice_of[src])
             if early:
                 pre = PixelFragments.from_quads(fr, covered=cov, order_offset=order)
                 _clamp_fragment_depth(pre, depth_range, src)
                 passed = np.zeros_like(cov)
                 for s, lanes in parts:
-                    er = early_depth_stencil(targets.depth(s), _subset(pre, lanes), om_state)
+                    er = (early_depth_stencil if history is None else history.early_depth_stencil)(
+                        targets.depth(s), _subset(pre, lanes), om_state)
                     if lanes is None:
                         passed = er.passed
                     else:
@@ -704,8 +712,9 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
                                            coverage_out=coverage_out, order_offset=order)
             _clamp_fragment_depth(pf, depth_range, src)
             for s, lanes in parts:
-                res = merge(targets.colors(s), targets.depth(s), _subset(pf, lanes), om_state,
-                            depth_stencil_done=early, strict=strict)
+                res = (merge if history is None else history.merge)(
+                    targets.colors(s), targets.depth(s), _subset(pf, lanes), om_state,
+                    depth_stencil_done=early, strict=strict)
                 stats.pixels_written += int(res.written.sum())
             order += cov.size
     finally:
