@@ -76,6 +76,12 @@ def build_parser() -> argparse.ArgumentParser:
     tp.add_argument("--pixel", required=True, help="X,Y")
     tp.add_argument("--json", action="store_true", help="the documented trace format")
     tp.add_argument("--size", default="800x600", help="a lesson's picture size, WIDTHxHEIGHT (800x600)")
+    hp = sub.add_parser("history", help="every event of a captured frame that touched one pixel")
+    hp.add_argument("source", help="a capture (.hlslcap), a Python scene script or a lesson id (2.11) to capture first")
+    hp.add_argument("--pixel", required=True, help="X,Y")
+    hp.add_argument("--event", type=int, default=None, help="stop after this event id (default: the whole frame)")
+    hp.add_argument("--json", action="store_true", help="the documented history format")
+    hp.add_argument("--size", default="800x600", help="a lesson's picture size, WIDTHxHEIGHT (800x600)")
     cp = sub.add_parser("capture", help="run a Python scene script and capture its device calls")
     cp.add_argument("script", help="a script that draws with hlslpy.create_device(), or a lesson id (3.3)")
     cp.add_argument("-o", "--out", required=True, help="capture file to write (.hlslcap)")
@@ -111,6 +117,8 @@ def _main(argv: Sequence[str] | None = None) -> int:
         return _tutorial(args)
     if args.command == "trace":
         return _trace(args)
+    if args.command == "history":
+        return _history(args)
     return 2  # pragma: no cover - argparse rejects unknown commands
 
 
@@ -262,23 +270,19 @@ def _trace(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from . import tutorial as tut
-    from .debug.capture import Capture, CaptureError
+    from .debug.capture import CaptureError
     from .debug.pixel import trace_pixel
     from .debug.trace import _lane
 
     out = _console(stderr=False)
     err = _console(stderr=True)
-    try:
-        x, y = (int(v) for v in args.pixel.split(","))
-    except ValueError:
-        err.print(f"hlslpy trace: error: --pixel {args.pixel!r}: expected X,Y", markup=False)
+    pixel = _pixel_arg("trace", args.pixel, err)
+    if pixel is None:
         return 2
+    x, y = pixel
     src = Path(args.source)
     try:
-        if src.suffix == ".hlslcap" or (src.is_file() and src.suffix != ".py"):
-            cap = Capture.load(src)
-        else:
-            cap = _record(args.source, args.size)
+        cap = _load_capture(args.source, args.size)
         event = args.event
         if event is None:
             draws = [e.id for e in cap.events if e.call.startswith("draw")]
@@ -320,6 +324,59 @@ def _trace(args: argparse.Namespace) -> int:
             out.print(line, style=None if active else "dim", markup=False)
         outs = {k2: _fmt(_lane(v, f.lane)) for k2, v in tr.outputs.items()}
         out.print(f"  outputs: {outs}", markup=False)
+    return 0
+
+
+def _pixel_arg(command: str, text: str, err: Console) -> tuple[int, int] | None:
+    """--pixel X,Y as two integers, or None after printing the usage error."""
+    try:
+        x, y = (int(v) for v in text.split(","))
+    except ValueError:
+        err.print(f"hlslpy {command}: error: --pixel {text!r}: expected X,Y (two integers)", markup=False)
+        return None
+    return x, y
+
+
+def _load_capture(source: str, size: str) -> Any:
+    """A capture file, or a script or lesson captured now."""
+    from .debug.capture import Capture
+
+    src = Path(source)
+    if src.suffix == ".hlslcap" or (src.is_file() and src.suffix != ".py"):
+        return Capture.load(src)
+    return _record(source, size)
+
+
+def _history(args: argparse.Namespace) -> int:
+    from . import tutorial as tut
+    from .debug.capture import CaptureError
+    from .debug.history import pixel_history
+    from .pipeline.errors import PipelineError
+
+    err = _console(stderr=True)
+    pixel = _pixel_arg("history", args.pixel, err)
+    if pixel is None:
+        return 2
+    try:
+        cap = _load_capture(args.source, args.size)
+        ph = pixel_history(cap, pixel[0], pixel[1], until=args.event)
+    except CompileError as e:
+        for d in e.diagnostics:
+            _print_diag(err, d, e.sources)
+        return 1
+    except (CaptureError, OSError, PipelineError, tut.TutorialError) as e:
+        err.print(f"error: {e}", markup=False)
+        return 1
+    if args.json:
+        print(json.dumps(ph.to_json(), indent=1))
+        return 0
+    from .debug.history_view import history_table
+
+    out = _console(stderr=False)
+    if not ph.events:
+        out.print(f"no event touched pixel ({ph.x}, {ph.y})")
+        return 0
+    out.print(history_table(ph))
     return 0
 
 

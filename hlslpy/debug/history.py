@@ -25,7 +25,7 @@ JSON form (``PixelHistory.to_json()``, printed by ``hlslpy history --json``)::
      "events": [{"id": 12, "call": "draw_indexed", "name": "ID3D11DeviceContext::DrawIndexed",
                  "kind": "clear" | "draw" | "dispatch" | "write", "group": [marker, ...],
                  "texels": [{"resource": object id, "slice": 0, "role": "RTV0" | "DSV" | "UAV1"
-                             | "texture", "format": "DXGI_FORMAT_R8G8B8A8_UNORM",
+                             | "texture", "format": "R8G8B8A8_UNORM",
                              "before": texel, "after": texel}, ...],
                  "fragments": [fragment, ...]}, ...]}
     texel    = {"raw": "hex bytes", "color": [r, g, b, a] | null,
