@@ -1,9 +1,9 @@
 """Pixel history: every event of a captured frame that touched one pixel, and why.
 
 ``pixel_history(capture, x, y)`` replays the capture once with a recorder installed as
-``PipelineState.history``.  Draws then run without hidden-surface removal (every fragment is
-shaded, as the spec's reference order requires; the targets end up bit-identical), and the
-output merger runs twice per chunk: the fragments of other pixels as usual, the fragments at
+``PipelineState.history``.  Hidden-surface removal then keeps every fragment at (x, y) (the
+pixel's quads are shaded; elsewhere it skips what it always skips, which changes no bit), and
+the output merger runs twice per chunk: the fragments of other pixels as usual, the fragments at
 (x, y) with ``record=True``.  Fragments of different pixels never interact (17: tests and
 blending are per pixel), so the split changes no bit.  Around every event that can write
 memory the recorder reads the texel at (x, y) of each render-target, depth-stencil and UAV
@@ -64,6 +64,7 @@ import numpy as np
 from ..pipeline.draw import _subset
 from ..pipeline.formats import Format, decode, decode_depth, decode_stencil, format_info
 from ..pipeline.output_merger import (
+    DepthStencilTarget,
     MergeResult,
     _factor,
     _ftz,
@@ -328,6 +329,11 @@ class _DrawRecorder:
             self.lanes.append(ln)
             self._by_key[ln.key] = ln
 
+    def pinned(self, fr: Any, cov: np.ndarray) -> np.ndarray:
+        """The covered lanes at the pixel: hidden-surface removal must shade them."""
+        at = (np.asarray(fr.x) == self.x) & (np.asarray(fr.y) == self.y)
+        return at.reshape(-1) & cov
+
     def _split(self, pf: Any) -> np.ndarray:
         return (pf.x == self.x) & (pf.y == self.y)
 
@@ -499,10 +505,11 @@ class _Observer:
 
     def _snapshot(self) -> dict[tuple[int, int], bytes]:
         snap = {}
+        cache = self.context._depth_cache
         for oid, tex in self._textures():
-            subs = tex.subresources                      # applies deferred depth writes
             for s in range(tex.array_size):
-                snap[(oid, s)] = subs[tex.subresource_index(0, s)][self.y, self.x].tobytes()
+                idx = tex.subresource_index(0, s)
+                snap[(oid, s)] = _texel_bytes(tex, idx, cache, self.x, self.y)
         return snap
 
     def before(self, ev: Event) -> None:
@@ -566,6 +573,18 @@ class _Observer:
             for s in range(first, first + getattr(v, "array_size", 1)):
                 out[(oid, s)] = (role, v.format)
         return out
+
+
+def _texel_bytes(tex: Texture2D, idx: int, cache: dict[Any, Any], x: int, y: int) -> bytes:
+    """The texel's bytes; a depth buffer the merger keeps as planes (draw.store_depth) is read
+    from them for that one texel instead of re-encoding the whole plane."""
+    hit = cache.get((id(tex), idx))
+    if hit is not None and hit[0][0] == tex.version:
+        t = hit[1]
+        one = DepthStencilTarget(t.depth[y:y + 1, x:x + 1],
+                                 None if t.stencil is None else t.stencil[y:y + 1, x:x + 1], t.format)
+        return one.to_bytes()[0, 0].tobytes()
+    return tex.subresources[idx][y, x].tobytes()          # applies deferred depth writes
 
 
 def _texel(fmt: Format | None, raw: bytes) -> Texel:

@@ -667,7 +667,7 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
     early = pss is not None and pss.early
     hsr = None
     history = state.history
-    if hidden_surface_removal and history is None and slice_of is None and depth_range is None:
+    if hidden_surface_removal and slice_of is None and depth_range is None:
         hsr = _Visibility.create(pss, targets.colors(0), targets.depth(0), om_state)
     order = 0
     try:
@@ -679,7 +679,7 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
             cov = np.ascontiguousarray(fr.coverage).reshape(-1)
             stats.pixels_covered += int(cov.sum())
             if hsr is not None:
-                fr, cov = hsr.visible(fr, cov, width)
+                fr, cov = hsr.visible(fr, cov, width, None if history is None else history.pinned(fr, cov))
                 if len(fr) == 0:
                     continue
             stats.quads_shaded += len(fr)
@@ -1118,8 +1118,10 @@ class _Visibility:
         mode, first = table[f]
         return cls(mode, first, ds, state)
 
-    def visible(self, fr: Fragments, cov: np.ndarray, width: int) -> tuple[Fragments, np.ndarray]:
-        """The quads that hold a surviving fragment, and their lanes' coverage."""
+    def visible(self, fr: Fragments, cov: np.ndarray, width: int,
+                pinned: np.ndarray | None = None) -> tuple[Fragments, np.ndarray]:
+        """The quads that hold a surviving fragment, and their lanes' coverage; ``pinned``
+        lanes (the pixel history's pixel) are kept whatever their fate."""
         keep = cov.copy()
         if self.mode == "never":
             keep[:] = False
@@ -1137,7 +1139,7 @@ class _Visibility:
                     z = np.ascontiguousarray(fr.z).reshape(-1)[idx]
                     zq = prepare_depth(z, ds.format, self.state.min_depth, self.state.max_depth)
                     keep[idx] = self.state.depth_stencil.depth_func.apply(zq, ds.depth[y, x])
-                return self._select(fr, keep)
+                return self._select(fr, keep if pinned is None else keep | pinned)
             if self.mode in ("min", "max", "static"):
                 ds = self.ds
                 assert ds is not None
@@ -1159,7 +1161,7 @@ class _Visibility:
                 idx = idx[pick[pix] == order]
             keep[:] = False
             keep[idx] = True
-        return self._select(fr, keep)
+        return self._select(fr, keep if pinned is None else keep | pinned)
 
     @staticmethod
     def _select(fr: Fragments, keep: np.ndarray) -> tuple[Fragments, np.ndarray]:
