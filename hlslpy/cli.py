@@ -301,6 +301,7 @@ def _trace(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"event": event, "pixel": [x, y],
                           "fragments": [{"primitive": f.primitive, "lane": f.lane, "covered": f.covered,
+                                         "outcome": f.outcome.to_json() if f.outcome else None,
                                          "trace": f.trace.to_json() if f.trace else None}
                                         for f in pt.fragments]}, indent=1))
         return 0
@@ -308,8 +309,9 @@ def _trace(args: argparse.Namespace) -> int:
         out.print(f"event {event}: no pixel-shader invocation covers pixel ({x}, {y})")
         return 0
     for k, f in enumerate(pt.fragments):
+        fate = f" — {f.outcome.outcome}" if f.outcome is not None else ""
         out.print(f"[bold]fragment {k}[/bold]: primitive {f.primitive}, lane {f.lane} of its quad"
-                  f"{'' if f.covered else ' (helper: not covered)'}")
+                  f"{'' if f.covered else ' (helper: not covered)'}{fate}")
         tr = f.trace
         if tr is None:
             continue

@@ -247,3 +247,15 @@ def test_errors_name_the_pixel_the_event_and_the_argument(capsys):
     assert "--pixel '5': expected X,Y" in capsys.readouterr().err
     assert main(["history", "2.10", "--pixel", "1,1", "--size", "64x48", "--event", "999"]) == 1
     assert "event 999 does not exist" in capsys.readouterr().err
+
+
+def test_cli_trace_says_what_became_of_each_fragment(capsys):
+    from hlslpy.cli import main
+
+    assert main(["trace", "2.10", "--pixel", "40,30", "--size", "80x60"]) == 0
+    text = capsys.readouterr().out
+    assert "— written" in text and "— depth test failed" in text
+    assert main(["trace", "2.10", "--pixel", "40,30", "--size", "80x60", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    fates = [f["outcome"]["outcome"] for f in doc["fragments"] if f["covered"]]
+    assert fates == ["written", "depth test failed"]

@@ -258,7 +258,7 @@ def _arg_text(a: Any) -> str:
         if "$obj" in a:
             return f"#{a['$obj']}"
         if "$enum" in a:
-            return str(a["name"])
+            return "|".join(n.removeprefix("D3D11_") for n in str(a["name"]).split("|"))
         if "$tuple" in a:
             return _arg_text(a["$tuple"])
         return "..."
@@ -378,12 +378,12 @@ class _DrawRecorder:
             ds_info = ln.early if early else _depth_stencil(ds, sub, res, i, state, True)
             if discarded:
                 outcome = "discarded"
-            elif not ds_info["tested"] or not tested and not early:
+            elif not ds_info["tested"]:                # SampleMask (before the shader too)
                 outcome = "masked"
             elif not ds_info["passed"]:
                 st = ds_info["stencil"]
                 outcome = "stencil test failed" if st is not None and not st.passed else "depth test failed"
-            elif not tested:
+            elif not tested:                            # SV_Coverage, alpha-to-coverage
                 outcome = "masked"
             else:
                 outcome = "written" if bool(res.written[i]) else "passed"
@@ -402,7 +402,7 @@ class _DrawRecorder:
                     b, a = res.color_before[slot][i], res.color_after[slot][i]
                     current[slot] = a
                     src = sub.color(slot)
-                    if rtd.blend_enable and src is not None:
+                    if rtd.blend_enable and src is not None and format_info(t.format).shader_type == "float":
                         src1 = sub.color(1) if state.blend.uses_dual_source else None
                         bl = _blend_inputs(src[i:i + 1], None if src1 is None else src1[i:i + 1],
                                            b, rtd, state, t.format)
