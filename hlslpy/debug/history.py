@@ -23,7 +23,8 @@ JSON form (``PixelHistory.to_json()``, printed by ``hlslpy history --json``)::
 
     {"pixel": [x, y],
      "events": [{"id": 12, "call": "draw_indexed", "name": "ID3D11DeviceContext::DrawIndexed",
-                 "kind": "clear" | "draw" | "dispatch" | "write", "group": [marker, ...],
+                 "label": "DrawIndexed(36, 0, 0)", "kind": "clear" | "draw" | "dispatch"
+                 | "write", "group": [marker, ...],
                  "texels": [{"resource": object id, "slice": 0, "role": "RTV0" | "DSV" | "UAV1"
                              | "texture", "format": "R8G8B8A8_UNORM",
                              "before": texel, "after": texel}, ...],
@@ -48,9 +49,13 @@ JSON form (``PixelHistory.to_json()``, printed by ``hlslpy history --json``)::
                                                    "src_blend": "SRC_ALPHA", ...,
                                                    "result": [...]}}}}
 
-Numbers are the float32/uint values the pipeline computed (as JSON numbers; NaN and
-infinities as the strings "nan", "inf", "-inf"); colours are what a shader reading the texel
-sees (formats.decode).
+A fragment's depth values are the merger's own: quantized to the depth format and held exactly
+(D24: code / (2**24 - 1) as a double), so ``fragment < stored`` is the test that ran; a texel's
+``depth`` is what a shader reading the depth buffer sees (float32).  Other numbers are the
+float32/uint values the pipeline computed (JSON numbers; NaN and infinities as the strings
+"nan", "inf", "-inf"); colours are what a shader reading the texel sees (formats.decode).
+Fragments at the pixel: the primitive's covered lane (helper lanes are not fragments); a
+UAV texel at the pixel is shown before/after its draw or dispatch, not per invocation.
 """
 
 from __future__ import annotations
@@ -223,8 +228,8 @@ class HistoryEvent:
         return self.name.split("::")[-1] + "(" + ", ".join(_arg_text(a) for a in self.args) + ")"
 
     def to_json(self) -> dict[str, Any]:
-        return {"id": self.id, "call": self.call, "name": self.name, "kind": self.kind,
-                "group": list(self.group), "texels": [t.to_json() for t in self.texels],
+        return {"id": self.id, "call": self.call, "name": self.name, "label": self.label,
+                "kind": self.kind, "group": list(self.group), "texels": [t.to_json() for t in self.texels],
                 "fragments": [f.to_json() for f in self.fragments]}
 
 
@@ -603,8 +608,9 @@ def _texel(fmt: Format | None, raw: bytes) -> Texel:
     return t
 
 
-def _covering(capture: Capture, x: int, y: int) -> list[tuple[int, int]]:
-    """The sizes of the capture's output textures (render target, depth-stencil, UAV)."""
+def _output_sizes(capture: Capture) -> list[tuple[int, int]]:
+    """(width, height) of each output texture (render target, depth-stencil, UAV) the capture
+    creates, read from the recorded descs without replaying."""
     sizes = []
     dec = _Decoder(capture, {})
     for ev in capture.events:
@@ -625,7 +631,7 @@ def pixel_history(capture: Capture, x: int, y: int, *, until: int | None = None)
         if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < 0:
             raise CaptureError(f"pixel {name} must be a non-negative integer, got {v!r}")
     x, y = int(x), int(y)
-    sizes = _covering(capture, x, y)
+    sizes = _output_sizes(capture)
     if not sizes:
         raise CaptureError("the capture creates no render target, depth-stencil or UAV texture; "
                            "pixel history needs one")
