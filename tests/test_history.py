@@ -224,11 +224,14 @@ def test_cli_table_paints_colour_swatches():
 
     from hlslpy.debug.history_view import history_table
 
-    cap, _ = _lesson("2.11")
+    cap, images = _lesson("2.11")
+    x, y = W // 2, H // 2
     con = Console(record=True, force_terminal=True, color_system="truecolor", width=200)
-    con.print(history_table(pixel_history(cap, W // 2, H // 2)))
+    con.print(history_table(pixel_history(cap, x, y)))
     ansi = con.export_text(styles=True)
     assert "\x1b[48;2;0;0;0m" in ansi              # the clear colour (0, 0, 0) as a background
+    r, g, b = (int(c) for c in images["transparent"][y, x][:3])
+    assert f"\x1b[48;2;{r};{g};{b}m" in ansi        # the blended result, as rendered
 
 
 def test_errors_name_the_pixel_the_event_and_the_argument(capsys):
