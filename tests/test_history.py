@@ -215,6 +215,7 @@ def test_cli_history_table_and_json(tmp_path, capsys):
     blend = frag["targets"]["0"]["blend"]
     assert blend["src_blend"] == "SRC_ALPHA" and len(blend["result"]) == 4
     assert frag["depth"]["func"] == "LESS" and frag["outcome"] == "written"
+    assert frag["draw"] == "DrawIndexed(4, 36, 0)" and frag["event"] == doc["events"][-1]["id"]
     texel = doc["events"][-1]["texels"][0]
     assert texel["role"] == "RTV0" and len(bytes.fromhex(texel["after"]["raw"])) == 4
 
@@ -262,3 +263,16 @@ def test_cli_trace_says_what_became_of_each_fragment(capsys):
     doc = json.loads(capsys.readouterr().out)
     fates = [f["outcome"]["outcome"] for f in doc["fragments"] if f["covered"]]
     assert fates == ["written", "depth test failed"]
+
+
+def test_history_until_an_event_matches_the_replay_up_to_it():
+    cap, _ = _lesson("4.2")
+    x, y = W // 2, H // 2
+    full = pixel_history(cap, x, y)
+    middle = _draws(full)[len(_draws(full)) // 2].id
+    part = pixel_history(cap, x, y, until=middle)
+    assert [e.id for e in part.events] == [e.id for e in full.events if e.id <= middle]
+    r = replay(cap, until=middle)
+    for (oid, sl), texel in part.final().items():
+        tex = r.objects[oid]
+        assert tex.subresources[tex.subresource_index(0, sl)][y, x].tobytes() == texel.raw

@@ -31,7 +31,7 @@ JSON form (``PixelHistory.to_json()``, printed by ``hlslpy history --json``)::
                  "fragments": [fragment, ...]}, ...]}
     texel    = {"raw": "hex bytes", "color": [r, g, b, a] | null,
                 "depth": float | null, "stencil": int | null}
-    fragment = {"event": 12, "primitive": 3, "slice": 0, "front_face": true,
+    fragment = {"event": 12, "draw": "DrawIndexed(36, 0, 0)", "primitive": 3, "slice": 0, "front_face": true,
                 "discarded": false, "outcome": "written" | "passed" | "depth test failed"
                 | "stencil test failed" | "discarded" | "masked",
                 "early_depth_stencil": false,
@@ -185,6 +185,7 @@ class FragmentOutcome:
     """One fragment of a draw at the pixel, through the output merger."""
 
     event: int
+    draw: str
     primitive: int
     slice: int
     front_face: bool
@@ -225,7 +226,7 @@ class HistoryEvent:
     @property
     def label(self) -> str:
         """``DrawIndexed(36, 0, 0)``: the call with its plain arguments."""
-        return self.name.split("::")[-1] + "(" + ", ".join(_arg_text(a) for a in self.args) + ")"
+        return call_label(self.name, self.args)
 
     def to_json(self) -> dict[str, Any]:
         return {"id": self.id, "call": self.call, "name": self.name, "label": self.label,
@@ -255,6 +256,11 @@ class PixelHistory:
 
     def to_json(self) -> dict[str, Any]:
         return {"pixel": [self.x, self.y], "events": [e.to_json() for e in self.events]}
+
+
+def call_label(name: str, args: list[Any]) -> str:
+    """``DrawIndexed(36, 0, 0)`` from an event's D3D11 name and encoded arguments."""
+    return name.split("::")[-1] + "(" + ", ".join(_arg_text(a) for a in args) + ")"
 
 
 def _arg_text(a: Any) -> str:
@@ -320,8 +326,10 @@ class _DrawRecorder:
     """Sees one draw's fragments at (x, y): the rasterizer's lanes, the early depth/stencil
     test and the output merger (see the module docstring)."""
 
-    def __init__(self, x: int, y: int, event: int = -1):
-        self.x, self.y, self.event = x, y, event
+    def __init__(self, x: int, y: int, event: Event | None = None):
+        self.x, self.y = x, y
+        self.event = -1 if event is None else event.id
+        self.draw = "" if event is None else call_label(event.name, event.args)
         self.lanes: list[_Lane] = []
         self._by_key: dict[int, _Lane] = {}
 
@@ -415,7 +423,7 @@ class _DrawRecorder:
                                            int(rtd.render_target_write_mask), bl)
             dout = float(sub.depth_out[i]) if sub.depth_out is not None and not discarded else None
             ln.outcome = FragmentOutcome(
-                self.event, ln.primitive, ln.slice, bool(sub.front_face[i]), discarded, outcome,
+                self.event, self.draw, ln.primitive, ln.slice, bool(sub.front_face[i]), discarded, outcome,
                 early, shader_out, dout, ds_info["depth"], ds_info["stencil"], tgts)
 
     def fragments(self) -> list[FragmentOutcome]:
@@ -523,7 +531,7 @@ class _Observer:
             return
         self._before = self._snapshot()
         if ev.call.startswith("draw"):
-            self.recorder = _DrawRecorder(self.x, self.y, ev.id)
+            self.recorder = _DrawRecorder(self.x, self.y, ev)
             self.context.state.history = self.recorder
 
     def after(self, ev: Event) -> None:

@@ -88,7 +88,7 @@ def trace_pixel(capture: Capture, event_id: int, x: int, y: int) -> PixelTrace:
         raise CaptureError(f"event {event_id} is {ev.name}, not a draw; pixel traces need a Draw* event")
     r = replay(capture, until=event_id - 1)
     probe = PixelProbe(int(x), int(y))
-    recorder = _DrawRecorder(int(x), int(y), event_id)
+    recorder = _DrawRecorder(int(x), int(y), ev)
     r.context.state.probe = probe
     r.context.state.history = recorder
     try:
