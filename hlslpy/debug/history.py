@@ -530,9 +530,12 @@ class _Observer:
         if ev.target != "context" or ev.call.startswith(_STATE_PREFIXES):
             return
         self._before = self._snapshot()
-        if ev.call.startswith("draw"):
+        st = self.context.state
+        outputs = [*st.render_targets, st.depth_stencil_view]
+        if ev.call.startswith("draw") and all(getattr(v, "mip_slice", 0) == 0 for v in outputs):
+            # a draw into another mip level: its (x, y) is another texel, which is not followed
             self.recorder = _DrawRecorder(self.x, self.y, ev)
-            self.context.state.history = self.recorder
+            st.history = self.recorder
 
     def after(self, ev: Event) -> None:
         if self._before is None:
