@@ -37,7 +37,8 @@ pytestmark = pytest.mark.slow
 ROOT = Path(__file__).resolve().parent.parent
 BOOK = ROOT / "tutorials" / "book"
 HARNESS = ROOT / "tests" / "harness"
-TIME_LIMIT = 2.0  # seconds for one compile of one mutant
+TIME_LIMIT = 2.0  # CPU seconds for one compile of one mutant (CPU time: a loaded machine
+# must not fail the test, a hang still does)
 
 
 @dataclass(frozen=True)
@@ -152,21 +153,21 @@ def _on_alarm(signum: int, frame: object) -> None:
 def _timed(fn: Callable[[], hlslpy.Shader]) -> hlslpy.Shader | CompileError:
     alarm = hasattr(signal, "setitimer")
     if alarm:
-        old = signal.signal(signal.SIGALRM, _on_alarm)
-        signal.setitimer(signal.ITIMER_REAL, TIME_LIMIT)
-    t0 = time.perf_counter()
+        old = signal.signal(signal.SIGPROF, _on_alarm)
+        signal.setitimer(signal.ITIMER_PROF, TIME_LIMIT)
+    t0 = time.process_time()
     try:
         result: hlslpy.Shader | CompileError = fn()
     except CompileError as e:
         result = e
     except _Overtime:
-        pytest.fail(f"compile still running after {TIME_LIMIT} s (a hang?)")
+        pytest.fail(f"compile still running after {TIME_LIMIT} CPU s (a hang?)")
     finally:
         if alarm:
-            signal.setitimer(signal.ITIMER_REAL, 0)
-            signal.signal(signal.SIGALRM, old)
-    elapsed = time.perf_counter() - t0
-    assert elapsed < TIME_LIMIT, f"compile took {elapsed:.2f} s (limit {TIME_LIMIT} s)"
+            signal.setitimer(signal.ITIMER_PROF, 0)
+            signal.signal(signal.SIGPROF, old)
+    elapsed = time.process_time() - t0
+    assert elapsed < TIME_LIMIT, f"compile took {elapsed:.2f} CPU s (limit {TIME_LIMIT} s)"
     return result
 
 
