@@ -355,10 +355,11 @@ class _Bindings:
                                             f"{stage.upper()}SetShaderResources({slot}, ...), or "
                                             "create_device(strict=False) to read zeros.)")
                     warn(text)
-                    self.resources[b.name] = _zero_view(b.type)
+                    otype = _object_type(shader, b.name)
+                    self.resources[b.name] = (_null_uav(otype, b.name) if _is_buffer(otype)
+                                              else _zero_view(b.type))
                     continue
-                _check_view_dimension(prefix, unit, slot, b.type, view)
-                self.resources[b.name] = view.texture_view()
+                self.resources[b.name] = _srv_object(prefix, unit, slot, shader, b, view)
             else:
                 self._bind_uav(prefix, unit, stage, shader, b, slot, uavs, strict, warn)
 
@@ -368,7 +369,7 @@ class _Bindings:
             raise PipelineError(f"{prefix}: {b.name} ({b.type}, register {b.register}) is an "
                                 f"unordered access view, but the {unit} stage has no UAV slots: "
                                 "Direct3D 11.0 binds UAVs to pixel and compute shaders only.")
-        otype = next(r.type for r in shader.program.resources if r.name == b.name)
+        otype = _object_type(shader, b.name)
         uav = uavs[slot] if slot < len(uavs) else None
         if uav is None:
             call = ("OMSetRenderTargetsAndUnorderedAccessViews" if stage == "ps"
@@ -399,18 +400,44 @@ class _Bindings:
         self._finish.clear()
 
 
+def _object_type(shader: Any, name: str) -> Any:
+    return next(r.type for r in shader.program.resources if r.name == name)
+
+
+def _is_buffer(otype: Any) -> bool:
+    return "Buffer" in otype.kind.value
+
+
+def _srv_object(prefix: str, unit: str, slot: int, shader: Any, b: Any, view: Any) -> Any:
+    """The runtime object of a bound SRV: a texture's TextureView, or a buffer's reader."""
+    otype = _object_type(shader, b.name)
+    if not _is_buffer(otype):
+        _check_view_dimension(prefix, unit, slot, b.type, view)
+        return view.texture_view()
+    try:
+        return view.shader_view(otype, b.name)
+    except UavBindingError as e:
+        raise PipelineError(f"{prefix}: slot t{slot} of the {unit} unit: {e}") from None
+
+
 def _null_uav(otype: Any, name: str) -> Any:
-    """What an unbound UAV is: reads 0, writes are dropped (no elements, all out of bounds)."""
+    """What an unbound UAV or buffer SRV is: reads 0, writes are dropped (no elements, all
+    out of bounds)."""
     from ..codegen.emit import dt_of
+    from ..runtime.buffers import ByteAddressBufferView
     from ..runtime.core import DTYPES
 
     elem = otype.element if otype.element is not None else T.VectorType(T.ScalarKind.FLOAT, 4)
     kind = otype.kind.value
     if "Structured" in kind:
-        return RWStructuredBufferView(np.zeros(0, np.uint32), name=name)
+        from ..runtime.structured import element_dtype, records
+        data = records(np.zeros(0, np.uint8), element_dtype(elem))
+        return RWStructuredBufferView(data, name=name, element=elem)
+    if "ByteAddress" in kind:
+        return ByteAddressBufferView(np.zeros(0, np.uint32), name=name)
     dims = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2, "RWTexture2DArray": 3,
             "RWTexture3D": 3}.get(kind, 1)
-    k = T.component_count(elem)
+    k = 4 if kind == "Buffer" else T.component_count(elem)   # Buffer<T> SRVs hand back texels
     shape = (0,) * dims + ((k,) if k > 1 else ())
     return RWTextureView(np.zeros(shape, DTYPES[dt_of(elem)]), dims=dims, name=name)
 

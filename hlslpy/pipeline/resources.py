@@ -46,7 +46,7 @@ from .states import _parse_enum
 
 __all__ = [
     "Usage", "BindFlag", "CpuAccessFlag", "ResourceMiscFlag", "MapType", "MapFlag",
-    "DsvFlag", "BufferUavFlag", "SrvDimension", "RtvDimension", "DsvDimension", "UavDimension",
+    "DsvFlag", "BufferUavFlag", "BufferExSrvFlag", "SrvDimension", "RtvDimension", "DsvDimension", "UavDimension",
     "SampleDesc", "SubresourceData", "Box", "MappedSubresource",
     "BufferDesc", "Texture1DDesc", "Texture2DDesc", "Texture3DDesc",
     "ShaderResourceViewDesc", "RenderTargetViewDesc", "DepthStencilViewDesc",
@@ -219,6 +219,18 @@ class BufferUavFlag(IntFlag):
     @classmethod
     def parse(cls, value: Any) -> BufferUavFlag:
         return _flags(cls, value, ("D3D11_BUFFER_UAV_FLAG_",), "Flags")
+
+
+class BufferExSrvFlag(IntFlag):
+    """D3D11_BUFFEREX_SRV_FLAG: a raw (ByteAddressBuffer) shader resource view."""
+
+    NONE = 0
+    RAW = 0x1
+    D3D11_BUFFEREX_SRV_FLAG_RAW = 0x1
+
+    @classmethod
+    def parse(cls, value: Any) -> BufferExSrvFlag:
+        return _flags(cls, value, ("D3D11_BUFFEREX_SRV_FLAG_",), "Flags")
 
 
 class SrvDimension(IntEnum):
@@ -1231,7 +1243,9 @@ class ShaderResourceViewDesc:
     ``view_dimension`` UNKNOWN means "what the resource is" (hlslpy convenience); ``mip_levels``
     -1 means all mips from ``most_detailed_mip`` (D3D11's ``(UINT)-1``); ``array_size`` -1 all
     slices from ``first_array_slice``; for cube arrays ``first_array_slice`` is First2DArrayFace
-    and ``array_size`` NumCubes.  Buffers use ``first_element``/``num_elements``.
+    and ``array_size`` NumCubes.  Buffers use ``first_element``/``num_elements`` (elements of
+    the view's format, of the structure stride, or 4-byte words for raw views) and, with
+    BUFFEREX, ``flags`` (D3D11_BUFFEREX_SRV_FLAG_RAW).
     """
 
     format: Format | str | int = Format.UNKNOWN
@@ -1242,10 +1256,12 @@ class ShaderResourceViewDesc:
     array_size: int = -1
     first_element: int = 0
     num_elements: int = 0
+    flags: BufferExSrvFlag | str | int = BufferExSrvFlag.NONE
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "format", _format(self.format, "Format"))
         object.__setattr__(self, "view_dimension", SrvDimension.parse(self.view_dimension))
+        object.__setattr__(self, "flags", BufferExSrvFlag.parse(self.flags))
 
 
 @dataclass(frozen=True)
@@ -1326,6 +1342,9 @@ class View:
     resource: Resource
     format: Format
     kind = "view"
+    view_dimension: Any
+    first_element = num_elements = element_stride = 0
+    structured = raw_view = False
 
     def to_numpy(self) -> np.ndarray:
         """The view's first subresource decoded (see Texture.to_numpy)."""
@@ -1338,6 +1357,12 @@ class View:
         tex = self._texture()
         mip, sl = self._first_subresource()
         return tex.raw_subresource(mip, sl)
+
+    def buffer_bytes(self) -> np.ndarray:
+        """The viewed bytes of a Buffer view (a writable view of the buffer's memory)."""
+        assert isinstance(self.resource, Buffer)
+        lo = self.first_element * self.element_stride
+        return self.resource.data[lo:lo + self.num_elements * self.element_stride]
 
     def _texture(self) -> Texture:
         if not isinstance(self.resource, Texture):
@@ -1434,33 +1459,63 @@ class ShaderResourceView(View):
                             first_array_slice=first, array_size=n)
 
     def _init_buffer(self, api: str, buf: Buffer, d: ShaderResourceViewDesc, null_desc: bool) -> None:
+        """D3D11_BUFFER_SRV / D3D11_BUFFEREX_SRV: typed, structured or raw (5.3.4-5.3.5)."""
+        desc_ids = (126, "CREATESHADERRESOURCEVIEW_INVALIDDESC")
+        fmt_ids = (127, "CREATESHADERRESOURCEVIEW_INVALIDFORMAT")
+        dim = SrvDimension.BUFFER if d.view_dimension is SrvDimension.UNKNOWN else d.view_dimension
+        if dim not in _SRV_FOR["buffer"]:
+            raise _err(api, f"ViewDimension {dim.name} does not match the Buffer (use "
+                       "D3D11_SRV_DIMENSION_BUFFER or D3D11_SRV_DIMENSION_BUFFEREX).", *desc_ids)
+        flags = BufferExSrvFlag.parse(d.flags)
+        if flags and dim is not SrvDimension.BUFFEREX:
+            raise _err(api, "D3D11_BUFFEREX_SRV_FLAG_RAW needs ViewDimension "
+                       "D3D11_SRV_DIMENSION_BUFFEREX.", *desc_ids)
         structured = bool(buf.misc_flags & ResourceMiscFlag.BUFFER_STRUCTURED)
         if null_desc and not structured:
             raise _err(api, "A Buffer ShaderResourceView needs a description (Format, "
-                       "FirstElement, NumElements) unless the Buffer is structured.", 126,
-                       "CREATESHADERRESOURCEVIEW_INVALIDDESC")
-        if structured:
+                       "FirstElement, NumElements) unless the Buffer is structured.", *desc_ids)
+        self.raw_view = bool(flags & BufferExSrvFlag.RAW)
+        self.structured = structured and not self.raw_view
+        if self.raw_view:
+            if d.format is not Format.R32_TYPELESS or not buf.misc_flags & ResourceMiscFlag.BUFFER_ALLOW_RAW_VIEWS:
+                raise _err(api, "A raw ShaderResourceView (D3D11_BUFFEREX_SRV_FLAG_RAW) needs "
+                           "Format DXGI_FORMAT_R32_TYPELESS and a Buffer created with "
+                           "D3D11_RESOURCE_MISC_BUFFER_ALLOW_RAW_VIEWS.", *desc_ids)
+            stride = 4
+            self.format = Format.R32_TYPELESS
+        elif structured:
             if d.format is not Format.UNKNOWN:
-                raise _err(api, "A view of a structured Buffer must use Format UNKNOWN.", 127,
-                           "CREATESHADERRESOURCEVIEW_INVALIDFORMAT")
+                raise _err(api, "A view of a structured Buffer must use Format UNKNOWN.", *fmt_ids)
             stride = buf.desc.structure_byte_stride
             self.format = Format.UNKNOWN
         else:
             if d.format is Format.UNKNOWN:
-                raise _err(api, "A typed Buffer view needs a Format.", 127,
-                           "CREATESHADERRESOURCEVIEW_INVALIDFORMAT")
+                raise _err(api, "A typed Buffer view needs a Format.", *fmt_ids)
+            if format_info(d.format).is_typeless:
+                raise _err(api, f"A typed Buffer view needs a fully typed Format, got "
+                           f"{d.format.label} (a raw view is BUFFEREX with "
+                           "D3D11_BUFFEREX_SRV_FLAG_RAW).", *fmt_ids)
             self.format = d.format
             stride = format_info(d.format).bytes_per_element
         total = buf.byte_width // stride
-        n = d.num_elements or (total - d.first_element if null_desc else 0)
-        if n == 0 or d.first_element + n > total:
-            raise _err(api, f"The element range [{d.first_element}, {d.first_element + n}) is "
+        first = _uint(d.first_element, "FirstElement")
+        n = _uint(d.num_elements, "NumElements") or (total - first if null_desc else 0)
+        if n == 0 or first + n > total:
+            raise _err(api, f"The element range [{first}, {first + n}) is "
                        f"invalid for a Buffer of {total} elements of {stride} bytes.", 128,
                        "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS")
-        self.view_dimension = SrvDimension.BUFFER
-        self.first_element, self.num_elements, self.element_stride = d.first_element, n, stride
-        self.desc = replace(d, format=self.format, view_dimension=SrvDimension.BUFFER,
-                            num_elements=n)
+        self.view_dimension = dim
+        self.first_element, self.num_elements, self.element_stride = first, n, stride
+        self.desc = replace(d, format=self.format, view_dimension=dim, num_elements=n, flags=flags)
+
+    def shader_view(self, object_type: Any, name: str = "srv") -> Any:
+        """The runtime object for a shader variable of ``object_type`` bound to this view: the
+        sampled TextureView of a texture, or for a buffer its Buffer<T> / StructuredBuffer<S> /
+        ByteAddressBuffer reader (raises UavBindingError when the view does not fit)."""
+        if "Buffer" not in object_type.kind.value:
+            return self.texture_view()
+        view, _ = _buffer_shader_view(self, object_type, name, writable=False)
+        return view
 
     def _first_subresource(self) -> tuple[int, int]:
         return self.most_detailed_mip, self.first_array_slice
@@ -1468,8 +1523,8 @@ class ShaderResourceView(View):
     def texture_view(self) -> TextureView:
         """The runtime TextureView over the decoded subresources (rebuilt after any write)."""
         if isinstance(self.resource, Buffer):
-            raise PipelineError("shader access to Buffer views (Buffer<T>, StructuredBuffer<T>) "
-                                "is not supported yet")
+            raise PipelineError("a Buffer view has no texels to sample; shaders read it through "
+                                "shader_view (Buffer<T>, StructuredBuffer<T>, ByteAddressBuffer)")
         if self._cache is not None and self._cache[0] == self.resource.version:
             return self._cache[1]
         tv = TextureView(self.texture_data(), name=self.resource.name or "texture")
@@ -1785,12 +1840,6 @@ class UnorderedAccessView(View):
             return self.mip_slice, 0
         return self.mip_slice, self.first_array_slice
 
-    def buffer_bytes(self) -> np.ndarray:
-        """The viewed bytes of a Buffer view (a writable view of the buffer's memory)."""
-        assert isinstance(self.resource, Buffer)
-        lo = self.first_element * self.element_stride
-        return self.resource.data[lo:lo + self.num_elements * self.element_stride]
-
     def texture_slices(self) -> list[np.ndarray]:
         """The viewed subresources' bytes ``(H, W, bpe)`` / ``(W, bpe)`` / ``(D, H, W, bpe)``."""
         tex = self._texture()
@@ -1819,7 +1868,9 @@ _UAV_DIMENSION_OF = {
     "RWTexture2D": (UavDimension.TEXTURE2D, 2), "RWTexture2DArray": (UavDimension.TEXTURE2DARRAY, 3),
     "RWTexture3D": (UavDimension.TEXTURE3D, 3), "RWBuffer": (UavDimension.BUFFER, 1),
 }
-_STRUCTURED_KINDS = ("RWStructuredBuffer", "AppendStructuredBuffer", "ConsumeStructuredBuffer")
+_STRUCTURED_KINDS = ("StructuredBuffer", "RWStructuredBuffer", "AppendStructuredBuffer",
+                     "ConsumeStructuredBuffer")
+_RAW_KINDS = ("ByteAddressBuffer", "RWByteAddressBuffer")
 _SHADER_DTYPES = {"f": np.float32, "d": np.float64, "i": np.int32, "u": np.uint32, "b": np.uint32}
 _CHANNEL_KIND = {"f": Kind.FLOAT, "u": Kind.UINT, "i": Kind.SINT}
 
@@ -1845,81 +1896,118 @@ def _elem_info(t: Any) -> tuple[str, tuple[int, ...]]:
     raise UavBindingError(f"{t} cannot be the element of an unordered access view here")
 
 
-def _uav_shader_view(uav: UnorderedAccessView, t: Any, name: str) -> tuple[Any, Any]:
-    from ..lang import types as T
-    from ..lang.layout import LayoutError, structured_layout
-    from ..runtime.uav import RWStructuredBufferView, RWTextureView, as_structured
+def _view_mismatch(view: View, kind: str, want: str, name: str) -> UavBindingError:
+    """The draw-time error for a buffer view that is not what the shader declares."""
+    got = ("a structured BUFFER" if view.structured else "a raw BUFFER" if view.raw_view
+           else view.view_dimension.name)
+    if isinstance(view, UnorderedAccessView):
+        return UavBindingError(
+            f"The Unordered Access View dimension declared in the shader code ({kind}, "
+            f"{want}) does not match the view bound for {name} ({got}). "
+            "[ EXECUTION ERROR: DEVICE_UNORDEREDACCESSVIEW_DIMENSION_MISMATCH ]")
+    return UavBindingError(
+        f"The Shader Resource View declared in the shader code for {name} ({kind}, {want}) does "
+        f"not match the view bound ({got}). [ EXECUTION ERROR: "
+        "DEVICE_SHADERRESOURCEVIEW_BUFFER_TYPE_MISMATCH ]")
+
+
+def _buffer_shader_view(view: View, t: Any, name: str, *, writable: bool) -> tuple[Any, Any]:
+    """Runtime objects for buffer views: ``[RW]StructuredBuffer`` / ``Append`` / ``Consume``
+    (structured views, stride = the element's structured layout, nested structs included),
+    ``[RW]ByteAddressBuffer`` (raw views) and ``Buffer<T>`` (typed SRVs, decoded like texels:
+    4 components, missing ones 0, 0, 0, 1).  The structured and raw objects alias the bytes."""
+    from ..lang.layout import LayoutError
+    from ..runtime.buffers import ByteAddressBufferView
+    from ..runtime.structured import element_dtype, records
+    from ..runtime.uav import RWStructuredBufferView, RWTextureView
 
     kind = t.kind.value
-    dim = uav.view_dimension
+    res = view.resource
+    finish = res.touch if writable else (lambda: None)
+    if not isinstance(res, Buffer) or view.view_dimension.name not in ("BUFFER", "BUFFEREX"):
+        raise _view_mismatch(view, kind, "BUFFER", name)
+    if kind in _RAW_KINDS:
+        if not view.raw_view:
+            raise _view_mismatch(view, kind, "a raw BUFFER", name)
+        return ByteAddressBufferView(view.buffer_bytes(), writable=writable, name=name), finish
     if kind in _STRUCTURED_KINDS:
-        want = UavDimension.BUFFER
-    elif kind in _UAV_DIMENSION_OF:
-        want = _UAV_DIMENSION_OF[kind][0]
-    else:
-        raise UavBindingError(f"{name} is a {kind}; shader access to it is not supported yet")
-    structured_ok = kind not in _STRUCTURED_KINDS or uav.structured
-    typed_ok = kind in _STRUCTURED_KINDS or not (uav.structured or uav.raw_view)
-    if dim is not want or not structured_ok or not typed_ok:
-        got = ("a structured BUFFER" if uav.structured else "a raw BUFFER" if uav.raw_view
-               else dim.name)
-        raise UavBindingError(
-            f"The Unordered Access View dimension declared in the shader code ({kind}, "
-            f"{want.name}) does not match the view bound for {name} ({got}). "
-            "[ EXECUTION ERROR: DEVICE_UNORDEREDACCESSVIEW_DIMENSION_MISMATCH ]")
-    res = uav.resource
-    if kind in _STRUCTURED_KINDS:
+        if not view.structured:
+            raise _view_mismatch(view, kind, "a structured BUFFER", name)
         elem = t.element
         try:
-            lay = structured_layout(elem)
+            dtype = element_dtype(elem)
         except LayoutError as e:
             raise UavBindingError(f"{name}: {e.message}") from None
-        if lay.stride != uav.element_stride:
+        if dtype.itemsize != view.element_stride:
+            which = "UNORDEREDACCESSVIEW" if writable else "SHADERRESOURCEVIEW"
             raise UavBindingError(
-                f"The shader expects a structure stride of {lay.stride} bytes for {name} "
+                f"The shader expects a structure stride of {dtype.itemsize} bytes for {name} "
                 f"(sizeof({elem})), but the view's Buffer has StructureByteStride "
-                f"{uav.element_stride}. [ EXECUTION ERROR: "
-                "DEVICE_UNORDEREDACCESSVIEW_STRUCTURE_STRIDE_MISMATCH ]")
-        if kind != "RWStructuredBuffer" and not uav.flags & BufferUavFlag.APPEND:
+                f"{view.element_stride}. [ EXECUTION ERROR: "
+                f"DEVICE_{which}_STRUCTURE_STRIDE_MISMATCH ]")
+        flags = getattr(view, "flags", 0)
+        if kind in ("AppendStructuredBuffer", "ConsumeStructuredBuffer") and not flags & BufferUavFlag.APPEND:
             raise UavBindingError(f"{name} is an {kind}: its view must be created with "
                                   "D3D11_BUFFER_UAV_FLAG_APPEND.")
-        raw = uav.buffer_bytes()
-        if isinstance(elem, T.StructType):
-            fields_ = []
-            for m in lay.members:
-                if isinstance(m.type, T.StructType) or (isinstance(m.type, T.ArrayType)
-                                                       and isinstance(m.type.element, T.StructType)):
-                    raise UavBindingError(f"{name}: member '{m.name}' is a struct; nested structs in "
-                                          "structured UAVs are not supported yet")
-                if isinstance(m.type, T.MatrixType) and not m.row_major:
-                    raise UavBindingError(f"{name}: member '{m.name}' is a column_major matrix; "
-                                          "declare it row_major (not supported yet)")
-                dt, shape = _elem_info(m.type)
-                fields_.append((m.name, np.dtype(_SHADER_DTYPES[dt]), shape, m.offset))
-            data = as_structured(raw, fields_, lay.stride)
-        else:
-            dt, shape = _elem_info(elem)
-            data = raw.view(_SHADER_DTYPES[dt]).reshape((uav.num_elements,) + shape)
-        view = RWStructuredBufferView(data, counter=uav.counter, name=name)
+        data = records(view.buffer_bytes(), dtype)
+        counter = getattr(view, "counter", 0)
+        sview = RWStructuredBufferView(data, counter=counter, name=name, element=elem,
+                                       writable=writable)
+        if not writable:
+            return sview, finish
 
         def finish_structured() -> None:
-            uav.counter = view.counter
+            view.counter = sview.counter  # type: ignore[attr-defined]
             res.touch()
 
-        return view, finish_structured
+        return sview, finish_structured
+    # Buffer<T>: a typed SRV, read like a 1D texture's texels
+    if view.structured or view.raw_view:
+        raise _view_mismatch(view, kind, "a typed BUFFER", name)
+    dt, shape = _elem_info(t.element if t.element is not None
+                           else _float4())
+    info = _check_return_type(view, kind, t.element, dt, name)
+    texels = decode(view.format, view.buffer_bytes().reshape(view.num_elements, info.bytes_per_element))
+    return RWTextureView(texels.astype(_SHADER_DTYPES[dt]), dims=1, name=name), finish
 
+
+def _check_return_type(view: View, kind: str, elem: Any, dt: str, name: str) -> FormatInfo:
+    """The view's format must return the component type the shader declares."""
+    info = format_info(view.format)
+    wanted = {"f": "float", "u": "uint", "i": "int"}.get(dt)
+    if info.shader_type != wanted:
+        which = "UNORDEREDACCESSVIEW" if isinstance(view, UnorderedAccessView) else "SHADERRESOURCEVIEW"
+        raise UavBindingError(
+            f"{name} is declared {kind}<{elem}> ({wanted} components), but the view's format "
+            f"{view.format.label} returns {info.shader_type} values. [ EXECUTION ERROR: "
+            f"DEVICE_{which}_RETURN_TYPE_MISMATCH ]")
+    return info
+
+
+def _float4() -> Any:
+    from ..lang import types as T
+    return T.VectorType(T.ScalarKind.FLOAT, 4)
+
+
+def _uav_shader_view(uav: UnorderedAccessView, t: Any, name: str) -> tuple[Any, Any]:
+    from ..lang import types as T
+    from ..runtime.uav import RWTextureView
+
+    kind = t.kind.value
+    if kind in _STRUCTURED_KINDS or kind in _RAW_KINDS:
+        return _buffer_shader_view(uav, t, name, writable=True)
+    if kind not in _UAV_DIMENSION_OF:
+        raise UavBindingError(f"{name} is a {kind}; shader access to it is not supported yet")
+    want = _UAV_DIMENSION_OF[kind][0]
+    if uav.view_dimension is not want or uav.structured or uav.raw_view:
+        raise _view_mismatch(uav, kind, want.name, name)
+    res = uav.resource
     elem = t.element if t.element is not None else T.VectorType(T.ScalarKind.FLOAT, 4)
     dt, shape = _elem_info(elem)
     if len(shape) > 1:
         raise UavBindingError(f"{name}: a typed UAV element must be a scalar or a vector, not {elem}")
     k = shape[0] if shape else 1
-    info = format_info(uav.format)
-    wanted = {"f": "float", "u": "uint", "i": "int"}.get(dt)
-    if info.shader_type != wanted:
-        raise UavBindingError(
-            f"{name} is declared {kind}<{elem}> ({wanted} components), but the view's format "
-            f"{uav.format.label} returns {info.shader_type} values. [ EXECUTION ERROR: "
-            "DEVICE_UNORDEREDACCESSVIEW_RETURN_TYPE_MISMATCH ]")
+    info = _check_return_type(uav, kind, elem, dt, name)
     dtype = np.dtype(_SHADER_DTYPES[dt])
     chans = [c for c in info.channels if c.component is not None]
     alias = (len(chans) == k and info.bytes_per_element == 4 * k

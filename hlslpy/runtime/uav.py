@@ -18,6 +18,9 @@ from typing import Any
 import numpy as np
 
 from .errors import RuntimeShaderError
+from .structured import lanes as _lanes
+from .structured import ordered_store as _ordered_store
+from .structured import read_element, write_element
 
 _UINT_MAX = 0xFFFFFFFF
 
@@ -28,13 +31,6 @@ def _active(c: Any, m: Any) -> np.ndarray:
     a = np.ones(c.n, bool) if m is None else np.asarray(m, bool)
     live = getattr(c, "live", None)
     return a if live is None else a & live
-
-
-def _lanes(x: Any, n: int, rank: int) -> np.ndarray:
-    a = np.asarray(x)
-    if a.ndim == rank:
-        return np.broadcast_to(a, (n,) + a.shape)
-    return a
 
 
 class _Indexed:
@@ -111,33 +107,28 @@ class RWTextureView(_Indexed):
 
 class RWStructuredBufferView(_Indexed):
     """``RWStructuredBuffer<T>`` / ``StructuredBuffer<T>`` over a numpy structured array, with
-    the hidden counter (IncrementCounter / DecrementCounter) and Append/Consume."""
+    the hidden counter (IncrementCounter / DecrementCounter) and Append/Consume.
 
-    def __init__(self, data: np.ndarray, *, counter: int = 0, name: str = "buffer"):
+    ``element`` is the HLSL element type (nested structs, arrays, column_major matrices are
+    read and written through hlslpy.runtime.structured); without it the dtype's fields are the
+    struct's members.  ``writable`` False is a StructuredBuffer SRV."""
+
+    def __init__(self, data: np.ndarray, *, counter: int = 0, name: str = "buffer",
+                 element: Any = None, writable: bool = True):
         self.name = name
         self.data = data
         self.shape = (len(data),)
         self.counter = int(counter)
-
-    def _fields(self) -> list[str]:
-        return list(self.data.dtype.names or [])
+        self.element = element
+        self.writable = writable
 
     def hlsl_load(self, c: Any, m: Any, index: Any) -> Any:
         i, ok = self._flat_index(index, c.n)
         if not len(self.data):                 # no elements (an unbound view): every read is 0
-            i, ok = np.zeros(c.n, np.int64), np.zeros(c.n, bool)
-            data = np.zeros(1, self.data.dtype)
-        else:
-            data = self.data
-        names = self._fields()
-        if not names:
-            v = data[i]
-            return np.where(ok.reshape(ok.shape + (1,) * (v.ndim - 1)), v, np.zeros((), v.dtype))
-        out = {}
-        for f in names:
-            v = np.asarray(data[f][i])
-            out["m_" + f] = np.where(ok.reshape(ok.shape + (1,) * (v.ndim - 1)), v, np.zeros((), v.dtype))
-        return out
+            return _zero_out(read_element(np.zeros((c.n,) + self.data.shape[1:], self.data.dtype),
+                                         self.element))
+        v = read_element(self.data[i], self.element)
+        return _masked(v, ok)
 
     hlsl_Load = hlsl_load
 
@@ -146,15 +137,7 @@ class RWStructuredBufferView(_Indexed):
         act = _active(c, m) & ok
         if not act.any():
             return
-        names = self._fields()
-        if not names:
-            v = _lanes(np.asarray(value, self.data.dtype), c.n, self.data.ndim - 1)
-            _ordered_store(self.data, i[act], v[act])
-            return
-        for f in names:
-            col = self.data[f]
-            v = _lanes(np.asarray(value["m_" + f], col.dtype), c.n, col.ndim - 1)
-            _ordered_store(col, i[act], v[act])
+        write_element(self.data, i[act], value, self.element, act)
 
     def hlsl_IncrementCounter(self, c: Any, m: Any) -> np.ndarray:
         """Each active lane gets the counter's value before its own increment, in lane order."""
@@ -191,12 +174,18 @@ class RWStructuredBufferView(_Indexed):
         return serial_atomic(col, i, act, op, value, compare, c.n)
 
 
-def _ordered_store(target: np.ndarray, idx: np.ndarray, values: np.ndarray) -> None:
-    """``target[idx] = values`` where, for repeated addresses, the last lane wins."""
-    rev_idx = idx[::-1]
-    _, first = np.unique(rev_idx, return_index=True)
-    keep = len(idx) - 1 - first
-    target[idx[keep]] = values[keep]
+def _masked(v: Any, ok: np.ndarray) -> Any:
+    """Out-of-bounds lanes read 0 (every member of a struct)."""
+    if isinstance(v, dict):
+        return {k: _masked(x, ok) for k, x in v.items()}
+    v = np.asarray(v)
+    return np.where(ok.reshape(ok.shape + (1,) * (v.ndim - 1)), v, np.zeros((), v.dtype))
+
+
+def _zero_out(v: Any) -> Any:
+    if isinstance(v, dict):
+        return {k: _zero_out(x) for k, x in v.items()}
+    return np.zeros_like(v)
 
 
 def serial_atomic(mem: np.ndarray, addr: np.ndarray, act: np.ndarray, op: str, value: Any,
@@ -257,14 +246,3 @@ def serial_atomic(mem: np.ndarray, addr: np.ndarray, act: np.ndarray, op: str, v
         else:  # pragma: no cover - the checker only allows the ops above
             raise RuntimeShaderError(f"unknown atomic operation Interlocked{op}")
     return orig
-
-
-def as_structured(raw: bytearray | np.ndarray, fields: list[tuple[str, np.dtype, tuple[int, ...], int]],
-                  stride: int) -> np.ndarray:
-    """A structured numpy view of a buffer's bytes: ``fields`` are (name, dtype, shape, offset)."""
-    dtype = np.dtype({"names": [f[0] for f in fields],
-                      "formats": [(f[1], f[2]) if f[2] else f[1] for f in fields],
-                      "offsets": [f[3] for f in fields], "itemsize": stride})
-    buf = np.frombuffer(raw, np.uint8) if not isinstance(raw, np.ndarray) else raw.view(np.uint8).ravel()
-    count = buf.size // stride
-    return buf[: count * stride].view(dtype)
