@@ -59,6 +59,7 @@ from .resources import (
     CpuAccessFlag,
     DepthStencilView,
     DepthStencilViewDesc,
+    DsvFlag,
     MappedSubresource,
     MapType,
     RenderTargetView,
@@ -77,6 +78,7 @@ from .resources import (
     UnorderedAccessViewDesc,
     Usage,
     _flags,
+    dsv_hazard,
     generate_mips,
     update_subresource,
 )
@@ -476,7 +478,7 @@ class DeviceContext:
             if v is not None and not isinstance(v, ShaderResourceView):
                 raise PipelineError(f"ID3D11DeviceContext::{api}: slot {start + k}: expected a "
                                     f"ShaderResourceView, got {type(v).__name__}")
-            if v is not None and self._bound_as_output(v.resource):
+            if v is not None and self._bound_as_output(v):
                 self._warn(f"ID3D11DeviceContext::{api}: Resource being set to {stage.upper()} "
                            f"shader resource slot {start + k} is still bound on output! Forcing to "
                            f"NULL. [ STATE_SETTING WARNING: DEVICE_{stage.upper()}SETSHADERRESOURCES_HAZARD ]")
@@ -681,9 +683,14 @@ class DeviceContext:
     def _unbind_inputs(self, api: str, views: Sequence[Any], what: str) -> None:
         """A resource bound for writing is unbound from every shader-resource slot."""
         outputs = {id(v.resource) for v in views if v is not None}
+        self._unbind_srvs(api, what, lambda srv: id(srv.resource) in outputs)
+
+    def _unbind_srvs(self, api: str, what: str, hazard: Any) -> None:
+        """The runtime's read/write hazard rule: an SRV that ``hazard`` says overlaps a view
+        now bound for writing is forced to NULL, with the debug layer's warning."""
         for stage, st in self.state.stages.items():
             for slot, srv in enumerate(st.shader_resources):
-                if srv is not None and id(srv.resource) in outputs:
+                if srv is not None and hazard(srv):
                     self._warn(f"ID3D11DeviceContext::{api}: Resource being set to {what} is still "
                                f"bound on input ({stage.upper()} slot {slot})! Forcing the input "
                                "to NULL. [ STATE_SETTING WARNING: DEVICE_OMSETRENDERTARGETS_HAZARD ]")
@@ -716,20 +723,16 @@ class DeviceContext:
                         "[ STATE_SETTING ERROR #388: OMSETRENDERTARGETS_INVALIDVIEW ]")
         self.state.render_targets = rtvs + [None] * (_draw.RENDER_TARGET_SLOTS - len(rtvs))
         self.state.depth_stencil_view = dsv
-        outputs = {id(v.resource) for _, v in views}
-        for stage, st in self.state.stages.items():
-            for slot, srv in enumerate(st.shader_resources):
-                if srv is not None and id(srv.resource) in outputs:
-                    self._warn(f"ID3D11DeviceContext::{api}: Resource being set to OM RenderTarget "
-                               f"is still bound on input ({stage.upper()} slot {slot})! Forcing "
-                               "the input to NULL. [ STATE_SETTING WARNING: "
-                               "DEVICE_OMSETRENDERTARGETS_HAZARD ]")
-                    st.shader_resources[slot] = None
+        targets = {id(r.resource) for r in rtvs if r is not None}
+        self._unbind_srvs(api, "OM RenderTarget", lambda srv: id(srv.resource) in targets)
+        if dsv is not None:
+            self._unbind_srvs(api, "OM DepthStencil", lambda srv: dsv_hazard(dsv, srv))
 
-    def _bound_as_output(self, resource: Resource) -> bool:
+    def _bound_as_output(self, srv: ShaderResourceView) -> bool:
         st = self.state
-        if st.depth_stencil_view is not None and st.depth_stencil_view.resource is resource:
+        if st.depth_stencil_view is not None and dsv_hazard(st.depth_stencil_view, srv):
             return True
+        resource = srv.resource
         uavs = list(st.om_uavs) + list(st.stages["cs"].unordered_access_views)
         return (any(r is not None and r.resource is resource for r in st.render_targets)
                 or any(u is not None and u.resource is resource for u in uavs))
@@ -766,6 +769,14 @@ class DeviceContext:
         if not isinstance(dsv, DepthStencilView):
             raise PipelineError("ID3D11DeviceContext::ClearDepthStencilView: expected a DepthStencilView")
         flags = _flags(ClearFlag, clear_flags, ("D3D11_CLEAR_",), "ClearFlags")
+        for flag, plane, ro, num in ((ClearFlag.DEPTH, "DEPTH", DsvFlag.READ_ONLY_DEPTH, 2097369),
+                                     (ClearFlag.STENCIL, "STENCIL", DsvFlag.READ_ONLY_STENCIL, 2097370)):
+            if flags & flag and dsv.flags & ro:
+                raise PipelineError(
+                    f"ID3D11DeviceContext::ClearDepthStencilView: D3D11_CLEAR_{plane} is set, but "
+                    f"the view was created with D3D11_DSV_READ_ONLY_{plane}: a read-only view "
+                    "cannot be cleared (clear through a writable view of the same texture). "
+                    f"[ RESOURCE_MANIPULATION ERROR #{num}: CLEARDEPTHSTENCILVIEW_{plane}_READONLY ]")
         if dsv.array_size == 1:                 # the common case: keep the merger's planes
             t = _draw.depth_target(dsv, self._depth_cache)
             clear_depth_stencil(t, flags, depth, stencil)

@@ -53,7 +53,7 @@ __all__ = [
     "UnorderedAccessViewDesc",
     "Resource", "Buffer", "Texture", "Texture1D", "Texture2D", "Texture3D",
     "View", "ShaderResourceView", "RenderTargetView", "DepthStencilView", "UnorderedAccessView",
-    "calc_subresource", "generate_mips", "save_png", "update_subresource",
+    "calc_subresource", "dsv_hazard", "generate_mips", "save_png", "update_subresource",
     "REQ_TEXTURE2D_U_OR_V_DIMENSION", "REQ_CONSTANT_BUFFER_BYTES",
 ]
 
@@ -1708,6 +1708,24 @@ class DepthStencilView(_TargetView):
 
     def __repr__(self) -> str:
         return f"<DepthStencilView {self.width}x{self.height} {self.format.dxgi_name}>"
+
+
+def dsv_hazard(dsv: DepthStencilView, srv: ShaderResourceView) -> bool:
+    """Would binding ``srv`` while ``dsv`` is the output merger's depth buffer read what the
+    DSV may write?  Only the subresources both views cover count, and only the planes the DSV
+    writes: a D3D11_DSV_READ_ONLY_DEPTH view leaves the depth plane (R24_UNORM_X8_TYPELESS,
+    R32_FLOAT_X8X24_TYPELESS, R16_UNORM, R32_FLOAT) free to read, READ_ONLY_STENCIL the stencil
+    plane (X24_TYPELESS_G8_UINT, X32_TYPELESS_G8X24_UINT) (17.13 read-only depth/stencil)."""
+    if dsv.resource is not srv.resource:
+        return False
+    if not srv.most_detailed_mip <= dsv.mip_slice < srv.most_detailed_mip + srv.mip_levels:
+        return False
+    lo, hi = dsv.first_array_slice, dsv.first_array_slice + dsv.array_size
+    if hi <= srv.first_array_slice or srv.first_array_slice + srv.array_size <= lo:
+        return False
+    if srv.format.name.startswith("X"):            # the stencil plane
+        return dsv.has_stencil and not dsv.flags & DsvFlag.READ_ONLY_STENCIL
+    return not dsv.flags & DsvFlag.READ_ONLY_DEPTH
 
 
 class UnorderedAccessView(View):
