@@ -83,6 +83,7 @@ from .resources import (
     update_subresource,
 )
 from .states import BlendDesc, DepthStencilDesc, RasterizerDesc, SamplerDesc
+from .stream_output import SO_BUFFER_SLOT_COUNT, StreamOutputDecl
 
 __all__ = [
     "Device", "DeviceContext", "PipelineWarning", "create_device",
@@ -141,9 +142,30 @@ class PixelShader(_ShaderObject):
 
 
 class GeometryShader(_ShaderObject):
-    """ID3D11GeometryShader."""
+    """ID3D11GeometryShader.  ``stream_output`` is the declaration given to
+    CreateGeometryShaderWithStreamOutput; ``passthrough`` marks one made from a vertex
+    shader's bytecode (stream output of the VS outputs, no geometry shader runs)."""
 
     stage, label, msg = "gs", "GeometryShader", (170, "CREATEGEOMETRYSHADER_INVALIDSHADERTYPE")
+    stream_output: StreamOutputDecl | None = None
+    passthrough = False
+
+    @classmethod
+    def with_stream_output(cls, shader: Shader | str | os.PathLike, entries: Sequence[Any],
+                           strides: Sequence[int] | None, rasterized_stream: int) -> GeometryShader:
+        if not isinstance(shader, Shader):
+            shader = compile_shader(shader, profile="gs_5_0")
+        if shader.stage not in ("gs", "vs"):
+            raise PipelineError("ID3D11Device::CreateGeometryShaderWithStreamOutput: the bytecode "
+                                f"must be a geometry or vertex shader, not {shader.profile}. "
+                                "[ STATE_CREATION ERROR #173: "
+                                "CREATEGEOMETRYSHADERWITHSTREAMOUTPUT_INVALIDSHADERTYPE ]")
+        gs = cls.__new__(cls)
+        gs.shader = shader
+        gs.passthrough = shader.stage == "vs"
+        gs.stream_output = StreamOutputDecl.create(entries, strides, rasterized_stream,
+                                                   shader.reflection.outputs)
+        return gs
 
 
 class ComputeShader(_ShaderObject):
@@ -262,6 +284,17 @@ class Device:
 
     def create_geometry_shader(self, shader: Shader | str | os.PathLike, class_linkage: Any = None) -> GeometryShader:
         return GeometryShader(shader)
+
+    def create_geometry_shader_with_stream_output(
+            self, shader: Shader | str | os.PathLike, so_declaration: Sequence[Any],
+            buffer_strides: Sequence[int] | None = None,
+            rasterized_stream: int = 0, class_linkage: Any = None) -> GeometryShader:
+        """CreateGeometryShaderWithStreamOutput(pShaderBytecode, pSODeclaration, pBufferStrides,
+        RasterizedStream): ``so_declaration`` are SODeclarationEntry (or tuples in its field
+        order); a vertex shader streams out its own outputs (no GS runs);
+        ``rasterized_stream`` SO_NO_RASTERIZED_STREAM turns rasterization off."""
+        return GeometryShader.with_stream_output(shader, so_declaration, buffer_strides,
+                                                 rasterized_stream)
 
     def create_compute_shader(self, shader: Shader | str | os.PathLike, class_linkage: Any = None) -> ComputeShader:
         return ComputeShader(shader)
@@ -399,6 +432,12 @@ class DeviceContext:
                                     f"slot {start_slot + k} did not have the appropriate bind flag "
                                     "set at creation time to allow the Buffer to be bound as a "
                                     "VertexBuffer (D3D11_BIND_VERTEX_BUFFER).")
+            if any(t is b for t in self.state.so_targets):
+                self._warn(f"ID3D11DeviceContext::{api}: Resource being set to IA VertexBuffer "
+                           f"slot {start_slot + k} is still bound on output! Forcing to NULL. "
+                           "[ STATE_SETTING WARNING: DEVICE_IASETVERTEXBUFFERS_HAZARD ]")
+                items.append(None)
+                continue
             items.append(VertexBufferBinding(b, int(s), int(o)))
         _set_slots(api, self.state.vertex_buffers, start_slot, items)
 
@@ -541,6 +580,52 @@ class DeviceContext:
         _set_slots(api, table, start_slot, uavs)
         self._initial_counts(api, uavs, counts)
         self._unbind_inputs(api, uavs, "CS UnorderedAccessView")
+
+    # -- stream output
+    def so_set_targets(self, *args: Any) -> None:
+        """SOSetTargets([NumBuffers,] ppSOTargets, pOffsets): buffers created with
+        D3D11_BIND_STREAM_OUTPUT for slots 0..3 (the others are unbound); an offset of -1
+        appends where the buffer's last stream output stopped, any other offset starts
+        writing there (14.4).  A buffer bound here is unbound from the IA and from every
+        shader-resource slot (the runtime's hazard rule)."""
+        api = "SOSetTargets"
+        if len(args) == 1:
+            bufs, offsets = _as_list(args[0]), None
+        else:
+            bufs, offsets = _slot_items(api, args, 2)
+        if len(bufs) > SO_BUFFER_SLOT_COUNT:
+            raise PipelineError(f"ID3D11DeviceContext::{api}: NumBuffers ({len(bufs)}) must be at "
+                                f"most {SO_BUFFER_SLOT_COUNT} (D3D11_SO_BUFFER_SLOT_COUNT).")
+        offs = [0] * len(bufs) if offsets is None else list(offsets)
+        if len(offs) != len(bufs):
+            raise PipelineError(f"ID3D11DeviceContext::{api}: ppSOTargets and pOffsets must have "
+                                "the same length")
+        for k, (b, o) in enumerate(zip(bufs, offs, strict=True)):
+            if b is None:
+                continue
+            if not isinstance(b, Buffer) or not b.bind_flags & BindFlag.STREAM_OUTPUT:
+                raise PipelineError(f"ID3D11DeviceContext::{api}: The Buffer at slot {k} was not "
+                                    "created with D3D11_BIND_STREAM_OUTPUT, so it cannot be bound "
+                                    "as a stream-output target.")
+            o = int(o)
+            if o not in (-1, 0xFFFFFFFF):
+                if not 0 <= o <= b.byte_width:
+                    raise PipelineError(f"ID3D11DeviceContext::{api}: pOffsets[{k}] ({o}) is past "
+                                        f"the end of the {b.byte_width}-byte Buffer.")
+                b.so_filled_size = o
+        self.state.so_targets = list(bufs) + [None] * (SO_BUFFER_SLOT_COUNT - len(bufs))
+        outputs = {id(b) for b in bufs if b is not None}
+        for slot, vb in enumerate(self.state.vertex_buffers):
+            if vb is not None and id(vb.buffer) in outputs:
+                self._warn(f"ID3D11DeviceContext::{api}: Resource being set to SO buffer is still "
+                           f"bound on input (IA vertex buffer slot {slot})! Forcing the input to "
+                           "NULL. [ STATE_SETTING WARNING: DEVICE_SOSETTARGETS_HAZARD ]")
+                self.state.vertex_buffers[slot] = None
+        self._unbind_srvs(api, "SO buffer", lambda srv: id(srv.resource) in outputs)
+
+    def so_get_targets(self) -> list[Buffer | None]:
+        """SOGetTargets: the four stream-output slots."""
+        return list(self.state.so_targets)
 
     # -- rasterizer
     def rs_set_state(self, state: RasterizerState | RasterizerDesc | None) -> None:
@@ -945,6 +1030,21 @@ class DeviceContext:
 
     def draw(self, vertex_count: int, start_vertex_location: int = 0) -> None:
         self._draw(_draw.DrawCall("Draw", _u(vertex_count), False, _u(start_vertex_location)))
+
+    def draw_auto(self) -> None:
+        """DrawAuto: draw as many vertices as stream output wrote into the buffer bound at
+        IA vertex-buffer slot 0: (BufferFilledSize - offset) / stride (14.5)."""
+        api = "DrawAuto"
+        vb = self.state.vertex_buffers[0]
+        if vb is None or not vb.buffer.bind_flags & BindFlag.STREAM_OUTPUT:
+            raise PipelineError(f"ID3D11DeviceContext::{api}: DrawAuto needs a Buffer that was a "
+                                "stream-output target (D3D11_BIND_STREAM_OUTPUT) bound at IA "
+                                "vertex-buffer slot 0.")
+        if vb.stride == 0:
+            raise PipelineError(f"ID3D11DeviceContext::{api}: the vertex buffer at slot 0 has "
+                                "stride 0, so no vertex count can be derived.")
+        count = max(0, vb.buffer.so_filled_size - vb.offset) // vb.stride
+        self._draw(_draw.DrawCall(api, count, False, 0))
 
     def draw_indexed(self, index_count: int, start_index_location: int = 0,
                      base_vertex_location: int = 0) -> None:

@@ -181,6 +181,8 @@ class PipelineState:
     depth_stencil_view: DepthStencilView | None = None
     #: OMSetRenderTargetsAndUnorderedAccessViews: UAV slots u0..u7, numbered with the RTVs
     om_uavs: list[UnorderedAccessView | None] = field(default_factory=lambda: [None] * UAV_SLOTS)
+    #: SOSetTargets: the stream-output buffers of slots 0..3
+    so_targets: list[Buffer | None] = field(default_factory=lambda: [None] * 4)
     #: the debugger's pixel probe (hlslpy.debug.pixel): records the pixel-shader inputs of every
     #: quad that covers one pixel; None in normal draws
     probe: Any = None
@@ -214,6 +216,10 @@ class DrawStats:
     pixels_shaded: int = 0
     pixels_written: int = 0
     chunks: int = 0
+    #: stream output (the D3D11_QUERY_SO_STATISTICS pair): NumPrimitivesWritten and
+    #: PrimitivesStorageNeeded
+    so_primitives_written: int = 0
+    so_primitives_needed: int = 0
 
 
 # --------------------------------------------------------------------------------------------
@@ -509,6 +515,10 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
                             "when drawing, but none is currently bound. [ EXECUTION ERROR #341: "
                             "DEVICE_DRAW_VERTEX_SHADER_NOT_SET ]")
     gs = state.gs
+    so_decl = gs.stream_output if gs is not None else None
+    if gs is not None and gs.passthrough:
+        gs = None                   # stream output of the VS's own outputs: no GS runs (14.2)
+    rasterize = so_decl is None or so_decl.rasterized_stream == 0
     vsr = vs.shader.reflection
     layout = state.input_layout
     fetched_inputs = [e for e in vsr.inputs if _sv(e) not in _IA_GENERATED]
@@ -532,7 +542,7 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
     last = gs.shader.reflection if gs is not None else vsr
     last_name = "Geometry Shader" if gs is not None else "Vertex Shader"
     pos_elem = next((e for e in last.outputs if _sv(e) == "SV_POSITION"), None)
-    if pos_elem is None:
+    if pos_elem is None and rasterize:
         raise PipelineError(f"ID3D11DeviceContext::{api}: Rasterization requires a system value "
                             "SV_Position output from the last stage before the rasterizer, but the "
                             f"{last_name} does not write one. [ EXECUTION ERROR #362: "
@@ -589,7 +599,8 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
 
     # ---- geometry shader (13) ------------------------------------------------------------------
     if gs is None:
-        clip_pos = np.asarray(_output_value(vs_out, pos_elem), _F32).reshape(nv, 4)
+        clip_pos = (np.asarray(_output_value(vs_out, pos_elem), _F32).reshape(nv, 4)
+                    if pos_elem is not None else np.zeros((nv, 4), _F32))
         geo = _Geometry(prims.kind, "Vertex Shader", list(vsr.outputs), vs_out, nv, clip_pos,
                         local, prims.primitive_id)
     else:
@@ -597,6 +608,14 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
                               warn, stats)
         if geo.count == 0:
             return stats
+
+    # ---- stream output (14) --------------------------------------------------------------------
+    if so_decl is not None:
+        values = {e.semantic: _output_value(geo.values, e) for e in geo.outputs}
+        stats.so_primitives_written, stats.so_primitives_needed = so_decl.write(
+            state.so_targets, values, geo.local)
+    if not rasterize:
+        return stats                # D3D11_SO_NO_RASTERIZED_STREAM (or another stream)
 
     # ---- targets -------------------------------------------------------------------------------
     rtvs = list(state.render_targets)
@@ -1022,7 +1041,8 @@ def _geometry_stage(state: PipelineState, gs: Any, vsr: Any, vs_out: dict[str, A
     if vcount == 0 or primitives.shape[0] == 0:
         return _Geometry(kind, "Geometry Shader", list(refl.outputs), values, 0,
                          np.zeros((0, 4), _F32), primitives, np.zeros(0, np.uint32))
-    clip_pos = np.asarray(values[pos_elem.semantic], _F32).reshape(vcount, 4)
+    clip_pos = (np.asarray(values[pos_elem.semantic], _F32).reshape(vcount, 4)
+                if pos_elem is not None else np.zeros((vcount, 4), _F32))
     lead = primitives[:, 0]
 
     def per_primitive(sv: str) -> np.ndarray | None:

@@ -650,6 +650,9 @@ class Buffer(Resource):
         self.usage, self.bind_flags = d.usage, d.bind_flags
         self.cpu_access_flags, self.misc_flags = d.cpu_access_flags, d.misc_flags
         self.data = np.zeros(d.byte_width, dtype=np.uint8)
+        #: BufferFilledSize: where stream output appends next (SOSetTargets offset -1) and
+        #: what DrawAuto draws (14.4)
+        self.so_filled_size = 0
         if initial_data is not None:
             init = initial_data if isinstance(initial_data, SubresourceData) else SubresourceData(initial_data)
             src = _as_byte_array(init.sys_mem)
