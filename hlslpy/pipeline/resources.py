@@ -1689,7 +1689,7 @@ class DepthStencilView(_TargetView):
                           BindFlag.DEPTH_STENCIL, (146, 143, 145))
         self.flags = DsvFlag.parse(d.flags)
         if self.flags & DsvFlag.READ_ONLY_STENCIL and not format_info(self.format).has_stencil:
-            raise _err("ID3D11DeviceContext::CreateDepthStencilView",
+            raise _err("ID3D11Device::CreateDepthStencilView",
                        f"D3D11_DSV_READ_ONLY_STENCIL is invalid for {self.format.label}, which has "
                        "no stencil.", 2097153, "CREATEDEPTHSTENCILVIEW_INVALIDFLAGS")
         self.desc = replace(d, format=self.format, view_dimension=self.view_dimension,
