@@ -203,8 +203,8 @@ EXPECTED = {
         'ERROR #138: CREATERENDERTARGETVIEW_INVALIDRESOURCE ]',
     'rtv_typeless_unknown':
         'ID3D11Device::CreateRenderTargetView: The Format (0x0, UNKNOWN) is invalid for a view '
-        'of the typeless Resource (0x1b, R8G8B8A8_TYPELESS). [ STATE_CREATION ERROR #136: '
-        'CREATERENDERTARGETVIEW_INVALIDFORMAT ]',
+        'of the typeless Resource (0x1b, R8G8B8A8_TYPELESS); a fully typed member of its family '
+        'is needed. [ STATE_CREATION ERROR #136: CREATERENDERTARGETVIEW_INVALIDFORMAT ]',
     'rtv_format_cast':
         'ID3D11Device::CreateRenderTargetView: The Format (0x1d, R8G8B8A8_UNORM_SRGB) is '
         'invalid, when creating a View; it is not a fully qualified Format castable from the '
@@ -267,7 +267,8 @@ EXPECTED = {
         '#2097342: CREATEUNORDEREDACCESSVIEW_INVALIDDESC ]',
     'uav_typed_typeless':
         'ID3D11Device::CreateUnorderedAccessView: A typed Buffer view needs a fully typed '
-        'Format, got (0x27, R32_TYPELESS). [ STATE_CREATION ERROR #2097343: '
+        'Format, got (0x27, R32_TYPELESS) (a raw view is R32_TYPELESS with '
+        'D3D11_BUFFER_UAV_FLAG_RAW). [ STATE_CREATION ERROR #2097343: '
         'CREATEUNORDEREDACCESSVIEW_INVALIDFORMAT ]',
     'uav_typed_format_support':
         'ID3D11Device::CreateUnorderedAccessView: The format (0x1d, R8G8B8A8_UNORM_SRGB) cannot '
@@ -279,8 +280,8 @@ EXPECTED = {
         'CREATEUNORDEREDACCESSVIEW_INVALIDDIMENSIONS ]',
     'uav_texture_typeless_unknown':
         'ID3D11Device::CreateUnorderedAccessView: The Format (0x0, UNKNOWN) is invalid for a '
-        'view of a typeless Resource. [ STATE_CREATION ERROR #2097343: '
-        'CREATEUNORDEREDACCESSVIEW_INVALIDFORMAT ]',
+        'view of the typeless Resource (0x27, R32_TYPELESS); a fully typed member of its family '
+        'is needed. [ STATE_CREATION ERROR #2097343: CREATEUNORDEREDACCESSVIEW_INVALIDFORMAT ]',
     'uav_texture_flags':
         'ID3D11Device::CreateUnorderedAccessView: D3D11_BUFFER_UAV_FLAGs are for Buffer views. [ '
         'STATE_CREATION ERROR #2097342: CREATEUNORDEREDACCESSVIEW_INVALIDDESC ]',

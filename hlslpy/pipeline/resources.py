@@ -1239,8 +1239,20 @@ def update_subresource(resource: Resource, subresource: int, box: Box | None, da
 # view descriptions
 
 
+class _ViewDesc:
+    """Shared by the four view descriptions: enum fields given by name or number become
+    members (``_enums``: field -> its enum type), the format a Format."""
+
+    _enums: dict[str, Any] = {}
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "format", _format(self.format, "Format"))  # type: ignore[attr-defined]
+        for name, enum in self._enums.items():
+            object.__setattr__(self, name, enum.parse(getattr(self, name)))
+
+
 @dataclass(frozen=True)
-class ShaderResourceViewDesc:
+class ShaderResourceViewDesc(_ViewDesc):
     """D3D11_SHADER_RESOURCE_VIEW_DESC with the union flattened.
 
     ``view_dimension`` UNKNOWN means "what the resource is" (hlslpy convenience); ``mip_levels``
@@ -1261,14 +1273,11 @@ class ShaderResourceViewDesc:
     num_elements: int = 0
     flags: BufferExSrvFlag | str | int = BufferExSrvFlag.NONE
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "format", _format(self.format, "Format"))
-        object.__setattr__(self, "view_dimension", SrvDimension.parse(self.view_dimension))
-        object.__setattr__(self, "flags", BufferExSrvFlag.parse(self.flags))
+    _enums = {"view_dimension": SrvDimension, "flags": BufferExSrvFlag}
 
 
 @dataclass(frozen=True)
-class RenderTargetViewDesc:
+class RenderTargetViewDesc(_ViewDesc):
     """D3D11_RENDER_TARGET_VIEW_DESC, union flattened (``array_size`` -1: all the rest;
     ``first_w_slice``/``w_size`` for 3D)."""
 
@@ -1280,13 +1289,11 @@ class RenderTargetViewDesc:
     first_element: int = 0
     num_elements: int = 0
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "format", _format(self.format, "Format"))
-        object.__setattr__(self, "view_dimension", RtvDimension.parse(self.view_dimension))
+    _enums = {"view_dimension": RtvDimension}
 
 
 @dataclass(frozen=True)
-class DepthStencilViewDesc:
+class DepthStencilViewDesc(_ViewDesc):
     """D3D11_DEPTH_STENCIL_VIEW_DESC, union flattened; ``flags`` are D3D11_DSV_FLAGs."""
 
     format: Format | str | int = Format.UNKNOWN
@@ -1296,14 +1303,11 @@ class DepthStencilViewDesc:
     first_array_slice: int = 0
     array_size: int = -1
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "format", _format(self.format, "Format"))
-        object.__setattr__(self, "view_dimension", DsvDimension.parse(self.view_dimension))
-        object.__setattr__(self, "flags", DsvFlag.parse(self.flags))
+    _enums = {"view_dimension": DsvDimension, "flags": DsvFlag}
 
 
 @dataclass(frozen=True)
-class UnorderedAccessViewDesc:
+class UnorderedAccessViewDesc(_ViewDesc):
     """D3D11_UNORDERED_ACCESS_VIEW_DESC, union flattened: ``first_element``/``num_elements``/
     ``flags`` (D3D11_BUFFER_UAV_FLAGs) for buffers, ``mip_slice``, ``first_array_slice``/
     ``array_size`` (-1: all the rest) for texture arrays, FirstWSlice/WSize for 3D textures."""
@@ -1317,9 +1321,7 @@ class UnorderedAccessViewDesc:
     num_elements: int = 0
     flags: int = 0
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "format", _format(self.format, "Format"))
-        object.__setattr__(self, "view_dimension", UavDimension.parse(self.view_dimension))
+    _enums = {"view_dimension": UavDimension}
 
 
 # --------------------------------------------------------------------------------------------
@@ -1376,15 +1378,6 @@ class View:
         raise NotImplementedError
 
 
-def _view_format(api: str, resource: Resource, fmt: Format, kind: str) -> Format:
-    if isinstance(resource, Buffer):
-        return fmt
-    try:
-        return check_view_format(resource.format, fmt, kind)  # type: ignore[attr-defined]
-    except ValueError as e:
-        raise PipelineError(str(e)) from None
-
-
 def _range(api: str, first: int, n: int, total: int, what: str, msg: tuple[int, str]) -> tuple[int, int]:
     """Validate [first, first + n) within [0, total); n = (UINT)-1 means "the rest"."""
     first = _uint(first, f"{what} start")
@@ -1397,116 +1390,197 @@ def _range(api: str, first: int, n: int, total: int, what: str, msg: tuple[int, 
     return first, n
 
 
+@dataclass(frozen=True)
+class _ViewRules:
+    """What ID3D11Device::Create<word>View checks, as data: the bind flag the resource needs,
+    the view dimensions each resource dimension allows, and the debug layer's message ids
+    (INVALIDRESOURCE, INVALIDDESC, INVALIDFORMAT, INVALIDDIMENSIONS).  The view classes run
+    these checks in D3D11's order; every message is worded once, here."""
+
+    word: str                                   # "ShaderResource" -> ShaderResourceView
+    kind: str                                   # formats.check_view_format's view kind
+    bind: BindFlag
+    ids: tuple[int, int, int, int]
+    allowed: dict[str, tuple[IntEnum, ...]]     # resource dimension -> view dimensions
+    textures_only: bool = False
+    raw_flag: str = ""                          # the flag that makes a raw Buffer view
+    raw_how: str = ""                           # how a raw view is made, for hints
+    desc_fields: str = "Format, FirstElement, NumElements"
+
+    @property
+    def api(self) -> str:
+        return f"ID3D11Device::Create{self.word}View"
+
+    def err(self, what: str, text: str) -> PipelineError:
+        """``what``: resource, desc, format or dimensions (the D3D11 message's suffix)."""
+        k = ("resource", "desc", "format", "dimensions").index(what)
+        return _err(self.api, text, self.ids[k], f"CREATE{self.word.upper()}VIEW_INVALID{what.upper()}")
+
+    def resource(self, resource: Any) -> None:
+        """The resource's type and bind flag."""
+        if self.textures_only and not isinstance(resource, Texture):
+            raise self.err("resource", f"A {self.word}View of a {type(resource).__name__} is not "
+                           "supported.")
+        if not isinstance(resource, Resource):
+            raise PipelineError(f"{self.api}: pResource must be a Buffer or a texture, not "
+                                f"{type(resource).__name__}")
+        if not resource.bind_flags & self.bind:
+            article = "An" if self.word[0] in "AEIOU" else "A"
+            raise self.err("resource", f"{article} {self.word}View cannot be created of a Resource "
+                           f"that did not specify the D3D11_BIND_{self.bind.name} BindFlag.")
+
+    def texture_format(self, tex: Texture, fmt: Format) -> Format:
+        """The view's format: a typed member of the texture's family (UNKNOWN: the texture's)."""
+        if fmt is Format.UNKNOWN and tex.info.is_typeless:
+            raise self.err("format", f"The Format (0x0, UNKNOWN) is invalid for a view of the "
+                           f"typeless Resource {tex.format.label}; a fully typed member of its "
+                           "family is needed.")
+        return self.supported(tex.format, fmt)
+
+    def supported(self, resource_format: Format, fmt: Format) -> Format:
+        try:
+            return check_view_format(resource_format, fmt, self.kind)
+        except ValueError as e:
+            raise PipelineError(str(e)) from None
+
+    def dimension(self, dim: Any, tex: Texture, default: Any) -> Any:
+        """The view dimension (UNKNOWN: ``default``), allowed for the texture's dimension."""
+        dim = default if dim.name == "UNKNOWN" else dim
+        cube = "CUBE" in dim.name
+        if dim not in self.allowed.get(tex.dimension, ()) or (cube and not getattr(tex, "is_cube", False)):
+            note = " (not created with D3D11_RESOURCE_MISC_TEXTURECUBE)" if cube else ""
+            raise self.err("desc", f"ViewDimension {dim.name} does not match the "
+                           f"{type(tex).__name__}{note}.")
+        return dim
+
+    def mip_slice(self, value: int, tex: Texture) -> int:
+        mip = _uint(value, "MipSlice")
+        if mip >= tex.mip_levels:
+            raise self.err("dimensions", f"MipSlice ({mip}) is invalid; the resource has "
+                           f"{tex.mip_levels} mip level(s).")
+        return mip
+
+    def range(self, first: int, n: int, total: int, what: str = "array slice") -> tuple[int, int]:
+        """[first, first + n) within ``total`` mips, slices or w slices (n -1: the rest)."""
+        return _range(self.api, first, n, total, what,
+                      (self.ids[3], f"CREATE{self.word.upper()}VIEW_INVALIDDIMENSIONS"))
+
+    def buffer_layout(self, buf: Buffer, fmt: Format, raw: bool, null_desc: bool,
+                      counter: bool = False) -> tuple[Format, int, bool]:
+        """(format, element stride, structured) of a raw, structured or typed Buffer view;
+        ``counter`` is a UAV's APPEND/COUNTER flag (structured views only)."""
+        structured = bool(buf.misc_flags & ResourceMiscFlag.BUFFER_STRUCTURED)
+        if null_desc and not structured:
+            raise self.err("desc", f"A Buffer {self.word}View needs a description "
+                           f"({self.desc_fields}) unless the Buffer is structured.")
+        if raw:
+            if fmt is not Format.R32_TYPELESS or not buf.misc_flags & ResourceMiscFlag.BUFFER_ALLOW_RAW_VIEWS:
+                raise self.err("desc", f"A raw {self.word}View ({self.raw_flag}) needs Format "
+                               "DXGI_FORMAT_R32_TYPELESS and a Buffer created with "
+                               "D3D11_RESOURCE_MISC_BUFFER_ALLOW_RAW_VIEWS.")
+            if counter:
+                raise self.err("desc", "A raw view cannot have a hidden counter (APPEND/COUNTER "
+                               "flags are for structured Buffers).")
+            return Format.R32_TYPELESS, 4, False
+        if structured:
+            if fmt is not Format.UNKNOWN:
+                raise self.err("format", "A view of a structured Buffer must use Format UNKNOWN.")
+            return Format.UNKNOWN, buf.desc.structure_byte_stride, True
+        if counter:
+            raise self.err("desc", "D3D11_BUFFER_UAV_FLAG_APPEND/COUNTER need a structured Buffer "
+                           "(D3D11_RESOURCE_MISC_BUFFER_STRUCTURED).")
+        if fmt is Format.UNKNOWN:
+            raise self.err("format", "A typed Buffer view needs a Format.")
+        if format_info(fmt).is_typeless:
+            raise self.err("format", f"A typed Buffer view needs a fully typed Format, got "
+                           f"{fmt.label} (a raw view is {self.raw_how}).")
+        return self.supported(fmt, fmt), format_info(fmt).bytes_per_element, False
+
+    def elements(self, buf: Buffer, first: int, n: int, stride: int, null_desc: bool) -> tuple[int, int]:
+        """FirstElement / NumElements (0 with a NULL desc: the rest of the Buffer)."""
+        total = buf.byte_width // stride
+        first = _uint(first, "FirstElement")
+        n = _uint(n, "NumElements") or (total - first if null_desc else 0)
+        if n <= 0 or first + n > total:
+            raise self.err("dimensions", f"The element range [{first}, {first + n}) is invalid "
+                           f"for a Buffer of {total} elements of {stride} bytes.")
+        return first, n
+
+
+_TEXTURE_TARGETS = {"1d": ("TEXTURE1D", "TEXTURE1DARRAY"), "2d": ("TEXTURE2D", "TEXTURE2DARRAY")}
+_SRV_RULES = _ViewRules("ShaderResource", "SRV", BindFlag.SHADER_RESOURCE, (129, 126, 127, 128),
+                        _SRV_FOR, raw_flag="D3D11_BUFFEREX_SRV_FLAG_RAW",
+                        raw_how="BUFFEREX with D3D11_BUFFEREX_SRV_FLAG_RAW")
+_RTV_RULES = _ViewRules("RenderTarget", "RTV", BindFlag.RENDER_TARGET, (138, 135, 136, 137),
+                        {k: tuple(RtvDimension[n] for n in v) for k, v in _TEXTURE_TARGETS.items()},
+                        textures_only=True)
+_DSV_RULES = _ViewRules("DepthStencil", "DSV", BindFlag.DEPTH_STENCIL, (146, 143, 144, 145),
+                        {k: tuple(DsvDimension[n] for n in v) for k, v in _TEXTURE_TARGETS.items()},
+                        textures_only=True)
+_UAV_RULES = _ViewRules("UnorderedAccess", "UAV", BindFlag.UNORDERED_ACCESS,
+                        (2097341, 2097342, 2097343, 2097344),
+                        {"1d": (UavDimension.TEXTURE1D, UavDimension.TEXTURE1DARRAY),
+                         "2d": (UavDimension.TEXTURE2D, UavDimension.TEXTURE2DARRAY),
+                         "3d": (UavDimension.TEXTURE3D,)},
+                        raw_flag="D3D11_BUFFER_UAV_FLAG_RAW",
+                        raw_how="R32_TYPELESS with D3D11_BUFFER_UAV_FLAG_RAW",
+                        desc_fields="Format, FirstElement, NumElements, Flags")
+
+
 class ShaderResourceView(View):
     """ID3D11ShaderResourceView.  ``texture_view()`` is the runtime object shaders sample."""
 
     kind = "ShaderResourceView"
 
     def __init__(self, resource: Resource, desc: ShaderResourceViewDesc | None = None):
-        api = "ID3D11Device::CreateShaderResourceView"
-        if not isinstance(resource, Resource):
-            raise PipelineError(f"{api}: pResource must be a Buffer or a texture, not {type(resource).__name__}")
-        if not resource.bind_flags & BindFlag.SHADER_RESOURCE:
-            raise _err(api, "A ShaderResourceView cannot be created of a Resource that did not "
-                       "specify the D3D11_BIND_SHADER_RESOURCE BindFlag.", 129,
-                       "CREATESHADERRESOURCEVIEW_INVALIDRESOURCE")
+        rules = _SRV_RULES
+        rules.resource(resource)
         d = desc or ShaderResourceViewDesc()
         self.resource = resource
         self._cache: tuple[int, TextureView] | None = None
         if isinstance(resource, Buffer):
-            self._init_buffer(api, resource, d, desc is None)
+            self._init_buffer(resource, d, desc is None)
             return
         tex = resource
         assert isinstance(tex, Texture)
-        if d.format is Format.UNKNOWN and tex.info.is_typeless:
-            raise _err(api, f"The Format (0x0, UNKNOWN) is invalid for a view of the typeless "
-                       f"Resource {tex.format.label}; a fully typed member of its family is needed.",
-                       127, "CREATESHADERRESOURCEVIEW_INVALIDFORMAT")
-        self.format = _view_format(api, tex, d.format, "SRV")
-        dim = d.view_dimension
-        if dim is SrvDimension.UNKNOWN:
-            dim = _default_srv_dimension(tex)
-        if dim not in _SRV_FOR[tex.dimension] or (
-                dim in (SrvDimension.TEXTURECUBE, SrvDimension.TEXTURECUBEARRAY)
-                and not getattr(tex, "is_cube", False)):
-            raise _err(api, f"ViewDimension {dim.name} does not match the {type(tex).__name__}"
-                       f"{' (not created with D3D11_RESOURCE_MISC_TEXTURECUBE)' if 'CUBE' in dim.name else ''}.",
-                       126, "CREATESHADERRESOURCEVIEW_INVALIDDESC")
-        self.view_dimension = dim
-        self.most_detailed_mip, self.mip_levels = _range(
-            api, d.most_detailed_mip, d.mip_levels, tex.mip_levels, "mip",
-            (128, "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS"))
+        self.format = rules.texture_format(tex, d.format)
+        dim = self.view_dimension = rules.dimension(d.view_dimension, tex, _default_srv_dimension(tex))
+        self.most_detailed_mip, self.mip_levels = rules.range(d.most_detailed_mip, d.mip_levels,
+                                                              tex.mip_levels, "mip")
         if dim in (SrvDimension.TEXTURECUBE, SrvDimension.TEXTURECUBEARRAY):
             if dim is SrvDimension.TEXTURECUBE:
-                first, n = _range(api, d.first_array_slice, 6 if d.array_size == -1 else d.array_size * 6,
-                                  tex.array_size, "array slice", (128, "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS"))
+                cubes = 1 if d.array_size == -1 else d.array_size
             else:
                 cubes = (tex.array_size - d.first_array_slice) // 6 if d.array_size == -1 else d.array_size
-                first, n = _range(api, d.first_array_slice, cubes * 6, tex.array_size, "array slice",
-                                  (128, "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS"))
+            first, n = rules.range(d.first_array_slice, cubes * 6, tex.array_size)
             if n % 6:
-                raise _err(api, "A TextureCube view needs 6 faces per cube.", 128,
-                           "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS")
+                raise rules.err("dimensions", "A TextureCube view needs 6 faces per cube.")
         elif dim in _ARRAYED:
-            first, n = _range(api, d.first_array_slice, d.array_size, tex.array_size, "array slice",
-                              (128, "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS"))
+            first, n = rules.range(d.first_array_slice, d.array_size, tex.array_size)
         else:
-            first, n = _range(api, d.first_array_slice, 1 if d.array_size == -1 else d.array_size,
-                              tex.array_size, "array slice", (128, "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS"))
+            first, n = rules.range(d.first_array_slice, 1 if d.array_size == -1 else d.array_size,
+                                   tex.array_size)
             if n != 1:
-                raise _err(api, f"A {dim.name} view has one array slice, got {n}.", 128,
-                           "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS")
+                raise rules.err("dimensions", f"A {dim.name} view has one array slice, got {n}.")
         self.first_array_slice, self.array_size = first, n
         self.desc = replace(d, format=self.format, view_dimension=dim,
                             most_detailed_mip=self.most_detailed_mip, mip_levels=self.mip_levels,
                             first_array_slice=first, array_size=n)
 
-    def _init_buffer(self, api: str, buf: Buffer, d: ShaderResourceViewDesc, null_desc: bool) -> None:
+    def _init_buffer(self, buf: Buffer, d: ShaderResourceViewDesc, null_desc: bool) -> None:
         """D3D11_BUFFER_SRV / D3D11_BUFFEREX_SRV: typed, structured or raw (5.3.4-5.3.5)."""
-        desc_ids = (126, "CREATESHADERRESOURCEVIEW_INVALIDDESC")
-        fmt_ids = (127, "CREATESHADERRESOURCEVIEW_INVALIDFORMAT")
+        rules = _SRV_RULES
         dim = SrvDimension.BUFFER if d.view_dimension is SrvDimension.UNKNOWN else d.view_dimension
         if dim not in _SRV_FOR["buffer"]:
-            raise _err(api, f"ViewDimension {dim.name} does not match the Buffer (use "
-                       "D3D11_SRV_DIMENSION_BUFFER or D3D11_SRV_DIMENSION_BUFFEREX).", *desc_ids)
+            raise rules.err("desc", f"ViewDimension {dim.name} does not match the Buffer (use "
+                            "D3D11_SRV_DIMENSION_BUFFER or D3D11_SRV_DIMENSION_BUFFEREX).")
         flags = BufferExSrvFlag.parse(d.flags)
         if flags and dim is not SrvDimension.BUFFEREX:
-            raise _err(api, "D3D11_BUFFEREX_SRV_FLAG_RAW needs ViewDimension "
-                       "D3D11_SRV_DIMENSION_BUFFEREX.", *desc_ids)
-        structured = bool(buf.misc_flags & ResourceMiscFlag.BUFFER_STRUCTURED)
-        if null_desc and not structured:
-            raise _err(api, "A Buffer ShaderResourceView needs a description (Format, "
-                       "FirstElement, NumElements) unless the Buffer is structured.", *desc_ids)
+            raise rules.err("desc", "D3D11_BUFFEREX_SRV_FLAG_RAW needs ViewDimension "
+                            "D3D11_SRV_DIMENSION_BUFFEREX.")
         self.raw_view = bool(flags & BufferExSrvFlag.RAW)
-        self.structured = structured and not self.raw_view
-        if self.raw_view:
-            if d.format is not Format.R32_TYPELESS or not buf.misc_flags & ResourceMiscFlag.BUFFER_ALLOW_RAW_VIEWS:
-                raise _err(api, "A raw ShaderResourceView (D3D11_BUFFEREX_SRV_FLAG_RAW) needs "
-                           "Format DXGI_FORMAT_R32_TYPELESS and a Buffer created with "
-                           "D3D11_RESOURCE_MISC_BUFFER_ALLOW_RAW_VIEWS.", *desc_ids)
-            stride = 4
-            self.format = Format.R32_TYPELESS
-        elif structured:
-            if d.format is not Format.UNKNOWN:
-                raise _err(api, "A view of a structured Buffer must use Format UNKNOWN.", *fmt_ids)
-            stride = buf.desc.structure_byte_stride
-            self.format = Format.UNKNOWN
-        else:
-            if d.format is Format.UNKNOWN:
-                raise _err(api, "A typed Buffer view needs a Format.", *fmt_ids)
-            if format_info(d.format).is_typeless:
-                raise _err(api, f"A typed Buffer view needs a fully typed Format, got "
-                           f"{d.format.label} (a raw view is BUFFEREX with "
-                           "D3D11_BUFFEREX_SRV_FLAG_RAW).", *fmt_ids)
-            self.format = d.format
-            stride = format_info(d.format).bytes_per_element
-        total = buf.byte_width // stride
-        first = _uint(d.first_element, "FirstElement")
-        n = _uint(d.num_elements, "NumElements") or (total - first if null_desc else 0)
-        if n == 0 or first + n > total:
-            raise _err(api, f"The element range [{first}, {first + n}) is "
-                       f"invalid for a Buffer of {total} elements of {stride} bytes.", 128,
-                       "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS")
+        self.format, stride, self.structured = rules.buffer_layout(buf, d.format, self.raw_view, null_desc)
+        first, n = rules.elements(buf, d.first_element, d.num_elements, stride, null_desc)
         self.view_dimension = dim
         self.first_element, self.num_elements, self.element_stride = first, n, stride
         self.desc = replace(d, format=self.format, view_dimension=dim, num_elements=n, flags=flags)
@@ -1619,46 +1693,26 @@ class _TargetView(View):
         tex = self._texture()
         return tex.subresources[tex.subresource_index(self.mip_slice, self.first_array_slice + array_slice)]
 
-    def _init_target(self, api: str, resource: Resource, d: Any, kind: str, bind: BindFlag,
-                     msg_ids: tuple[int, int, int]) -> None:
-        res_id, desc_id, dim_id = msg_ids
-        prefix = "CREATERENDERTARGETVIEW" if kind == "RTV" else "CREATEDEPTHSTENCILVIEW"
-        word = "RenderTarget" if kind == "RTV" else "DepthStencil"
-        flag = "D3D11_BIND_RENDER_TARGET" if kind == "RTV" else "D3D11_BIND_DEPTH_STENCIL"
-        if not isinstance(resource, Texture):
-            raise _err(api, f"A {word}View of a {type(resource).__name__} is not supported.",
-                       res_id, f"{prefix}_INVALIDRESOURCE")
-        if not resource.bind_flags & bind:
-            raise _err(api, f"A {word}View cannot be created of a Resource that did not specify "
-                       f"the {flag} BindFlag.", res_id, f"{prefix}_INVALIDRESOURCE")
-        if d.format is Format.UNKNOWN and resource.info.is_typeless:
-            raise _err(api, f"The Format (0x0, UNKNOWN) is invalid for a view of the typeless "
-                       f"Resource {resource.format.label}.", msg_ids[1] + 1, f"{prefix}_INVALIDFORMAT")
+    def _init_target(self, rules: _ViewRules, resource: Resource, d: Any, dims: type[IntEnum]) -> None:
+        rules.resource(resource)
+        assert isinstance(resource, Texture)
         self.resource = resource
-        self.format = _view_format(api, resource, d.format, kind)
+        self.format = rules.texture_format(resource, d.format)
         if resource.dimension == "3d":
-            raise _err(api, f"{word}Views of Texture3D are not supported yet.", desc_id,
-                       f"{prefix}_INVALIDDESC")
-        self.mip_slice = _uint(d.mip_slice, "MipSlice")
-        if self.mip_slice >= resource.mip_levels:
-            raise _err(api, f"MipSlice ({self.mip_slice}) is invalid; the resource has "
-                       f"{resource.mip_levels} mip level(s).", dim_id, f"{prefix}_INVALIDDIMENSIONS")
-        n = d.array_size
+            raise rules.err("desc", f"{rules.word}Views of Texture3D are not supported yet.")
+        arrayed = resource.array_size > 1
+        base = "TEXTURE1D" if resource.dimension == "1d" else "TEXTURE2D"
         # A NULL desc (dimension UNKNOWN) views mip 0 of the whole resource: every array slice
         # (a Texture2DArray view of an array or cube texture).
         whole = d.view_dimension.name == "UNKNOWN"
-        if whole or d.view_dimension.name.endswith("ARRAY") or n != -1:
-            self.first_array_slice, self.array_size = _range(
-                api, d.first_array_slice, n, resource.array_size, "array slice", (dim_id, f"{prefix}_INVALIDDIMENSIONS"))
-        else:
-            self.first_array_slice, self.array_size = _range(
-                api, d.first_array_slice, 1, resource.array_size, "array slice", (dim_id, f"{prefix}_INVALIDDIMENSIONS"))
-        dims = RtvDimension if kind == "RTV" else DsvDimension
-        if not whole:
-            self.view_dimension = dims.parse(d.view_dimension)
-        else:
-            base = "TEXTURE1D" if resource.dimension == "1d" else "TEXTURE2D"
-            self.view_dimension = dims[base + ("ARRAY" if resource.array_size > 1 else "")]
+        self.view_dimension = rules.dimension(dims.parse(d.view_dimension), resource,
+                                              dims[base + ("ARRAY" if arrayed else "")])
+        self.mip_slice = rules.mip_slice(d.mip_slice, resource)
+        n = d.array_size
+        if not (whole or d.view_dimension.name.endswith("ARRAY") or n != -1):
+            n = 1
+        self.first_array_slice, self.array_size = rules.range(d.first_array_slice, n,
+                                                              resource.array_size)
 
 
 class RenderTargetView(_TargetView):
@@ -1668,8 +1722,7 @@ class RenderTargetView(_TargetView):
 
     def __init__(self, resource: Resource, desc: RenderTargetViewDesc | None = None):
         d = desc or RenderTargetViewDesc()
-        self._init_target("ID3D11Device::CreateRenderTargetView", resource, d, "RTV",
-                          BindFlag.RENDER_TARGET, (138, 135, 137))
+        self._init_target(_RTV_RULES, resource, d, RtvDimension)
         self.desc = replace(d, format=self.format, view_dimension=self.view_dimension,
                             mip_slice=self.mip_slice, first_array_slice=self.first_array_slice,
                             array_size=self.array_size)
@@ -1685,8 +1738,7 @@ class DepthStencilView(_TargetView):
 
     def __init__(self, resource: Resource, desc: DepthStencilViewDesc | None = None):
         d = desc or DepthStencilViewDesc()
-        self._init_target("ID3D11Device::CreateDepthStencilView", resource, d, "DSV",
-                          BindFlag.DEPTH_STENCIL, (146, 143, 145))
+        self._init_target(_DSV_RULES, resource, d, DsvDimension)
         self.flags = DsvFlag.parse(d.flags)
         if self.flags & DsvFlag.READ_ONLY_STENCIL and not format_info(self.format).has_stencil:
             raise _err("ID3D11Device::CreateDepthStencilView",
@@ -1744,109 +1796,57 @@ class UnorderedAccessView(View):
     kind = "UnorderedAccessView"
 
     def __init__(self, resource: Resource, desc: UnorderedAccessViewDesc | None = None):
-        api = "ID3D11Device::CreateUnorderedAccessView"
-        if not isinstance(resource, Resource):
-            raise PipelineError(f"{api}: pResource must be a Buffer or a texture, not {type(resource).__name__}")
-        if not resource.bind_flags & BindFlag.UNORDERED_ACCESS:
-            raise _err(api, "An UnorderedAccessView cannot be created of a Resource that did not "
-                       "specify the D3D11_BIND_UNORDERED_ACCESS BindFlag.", 2097341,
-                       "CREATEUNORDEREDACCESSVIEW_INVALIDRESOURCE")
+        _UAV_RULES.resource(resource)
         d = desc or UnorderedAccessViewDesc()
         self.resource = resource
         self.flags = BufferUavFlag.parse(d.flags)
         self.counter = 0
         self.mip_slice = 0
         self.first_array_slice, self.array_size = 0, 1
-        self.first_element = self.num_elements = self.element_stride = 0
-        self.structured = self.raw_view = False
         if isinstance(resource, Buffer):
-            self._init_buffer(api, resource, d, desc is None)
+            self._init_buffer(resource, d, desc is None)
         else:
             assert isinstance(resource, Texture)
-            self._init_texture(api, resource, d)
+            self._init_texture(resource, d)
 
-    def _init_buffer(self, api: str, buf: Buffer, d: UnorderedAccessViewDesc, null_desc: bool) -> None:
-        ids = (2097342, "CREATEUNORDEREDACCESSVIEW_INVALIDDESC")
+    def _init_buffer(self, buf: Buffer, d: UnorderedAccessViewDesc, null_desc: bool) -> None:
+        rules = _UAV_RULES
         if d.view_dimension not in (UavDimension.UNKNOWN, UavDimension.BUFFER):
-            raise _err(api, f"ViewDimension {d.view_dimension.name} is invalid for a Buffer "
-                       "(D3D11_UAV_DIMENSION_BUFFER).", *ids)
+            raise rules.err("desc", f"ViewDimension {d.view_dimension.name} is invalid for a Buffer "
+                            "(D3D11_UAV_DIMENSION_BUFFER).")
         fl = self.flags
-        structured = bool(buf.misc_flags & ResourceMiscFlag.BUFFER_STRUCTURED)
-        if null_desc and not structured:
-            raise _err(api, "A Buffer UnorderedAccessView needs a description (Format, "
-                       "FirstElement, NumElements, Flags) unless the Buffer is structured.", *ids)
+        if null_desc and not buf.misc_flags & ResourceMiscFlag.BUFFER_STRUCTURED:
+            rules.buffer_layout(buf, d.format, False, null_desc)      # the NULL-desc message
         if fl & BufferUavFlag.APPEND and fl & BufferUavFlag.COUNTER:
-            raise _err(api, "D3D11_BUFFER_UAV_FLAG_APPEND and D3D11_BUFFER_UAV_FLAG_COUNTER cannot "
-                       "be combined.", *ids)
-        if fl & BufferUavFlag.RAW:
-            if d.format is not Format.R32_TYPELESS or not buf.misc_flags & ResourceMiscFlag.BUFFER_ALLOW_RAW_VIEWS:
-                raise _err(api, "A raw UnorderedAccessView (D3D11_BUFFER_UAV_FLAG_RAW) needs Format "
-                           "DXGI_FORMAT_R32_TYPELESS and a Buffer created with "
-                           "D3D11_RESOURCE_MISC_BUFFER_ALLOW_RAW_VIEWS.", *ids)
-            if fl & (BufferUavFlag.APPEND | BufferUavFlag.COUNTER):
-                raise _err(api, "A raw view cannot have a hidden counter (APPEND/COUNTER flags "
-                           "are for structured Buffers).", *ids)
-            self.format, stride, self.raw_view = Format.R32_TYPELESS, 4, True
-        elif structured:
-            if d.format is not Format.UNKNOWN:
-                raise _err(api, "A view of a structured Buffer must use Format UNKNOWN.", 2097343,
-                           "CREATEUNORDEREDACCESSVIEW_INVALIDFORMAT")
-            self.format, stride, self.structured = Format.UNKNOWN, buf.desc.structure_byte_stride, True
-        else:
-            if fl & (BufferUavFlag.APPEND | BufferUavFlag.COUNTER):
-                raise _err(api, "D3D11_BUFFER_UAV_FLAG_APPEND/COUNTER need a structured Buffer "
-                           "(D3D11_RESOURCE_MISC_BUFFER_STRUCTURED).", *ids)
-            if d.format is Format.UNKNOWN or format_info(d.format).is_typeless:
-                raise _err(api, f"A typed Buffer view needs a fully typed Format, got "
-                           f"{d.format.label}.", 2097343, "CREATEUNORDEREDACCESSVIEW_INVALIDFORMAT")
-            try:
-                check_view_format(d.format, d.format, "UAV")
-            except ValueError as e:
-                raise PipelineError(str(e)) from None
-            self.format, stride = d.format, format_info(d.format).bytes_per_element
-        total = buf.byte_width // stride
-        n = d.num_elements or (total - d.first_element if null_desc else 0)
-        if n <= 0 or d.first_element + n > total:
-            raise _err(api, f"The element range [{d.first_element}, {d.first_element + n}) is invalid "
-                       f"for a Buffer of {total} elements of {stride} bytes.", 2097344,
-                       "CREATEUNORDEREDACCESSVIEW_INVALIDDIMENSIONS")
+            raise rules.err("desc", "D3D11_BUFFER_UAV_FLAG_APPEND and D3D11_BUFFER_UAV_FLAG_COUNTER "
+                            "cannot be combined.")
+        self.raw_view = bool(fl & BufferUavFlag.RAW)
+        self.format, stride, self.structured = rules.buffer_layout(
+            buf, d.format, self.raw_view, null_desc, bool(fl & (BufferUavFlag.APPEND | BufferUavFlag.COUNTER)))
+        first, n = rules.elements(buf, d.first_element, d.num_elements, stride, null_desc)
         self.view_dimension = UavDimension.BUFFER
-        self.first_element, self.num_elements, self.element_stride = int(d.first_element), int(n), stride
+        self.first_element, self.num_elements, self.element_stride = first, n, stride
         self.desc = replace(d, format=self.format, view_dimension=UavDimension.BUFFER, num_elements=n)
 
-    def _init_texture(self, api: str, tex: Texture, d: UnorderedAccessViewDesc) -> None:
+    def _init_texture(self, tex: Texture, d: UnorderedAccessViewDesc) -> None:
+        rules = _UAV_RULES
         if d.format is Format.UNKNOWN and tex.info.is_typeless:
-            raise _err(api, "The Format (0x0, UNKNOWN) is invalid for a view of a typeless "
-                       "Resource.", 2097343, "CREATEUNORDEREDACCESSVIEW_INVALIDFORMAT")
+            rules.texture_format(tex, d.format)                       # the typeless message
         if self.flags:
-            raise _err(api, "D3D11_BUFFER_UAV_FLAGs are for Buffer views.", 2097342,
-                       "CREATEUNORDEREDACCESSVIEW_INVALIDDESC")
-        self.format = _view_format(api, tex, d.format, "UAV")
-        dim = d.view_dimension
+            raise rules.err("desc", "D3D11_BUFFER_UAV_FLAGs are for Buffer views.")
+        self.format = rules.texture_format(tex, d.format)
         arrayed = tex.array_size > 1
-        if dim is UavDimension.UNKNOWN:          # NULL desc: mip 0 of the whole resource
-            dim = {"1d": UavDimension.TEXTURE1DARRAY if arrayed else UavDimension.TEXTURE1D,
+        default = {"1d": UavDimension.TEXTURE1DARRAY if arrayed else UavDimension.TEXTURE1D,
                    "2d": UavDimension.TEXTURE2DARRAY if arrayed else UavDimension.TEXTURE2D,
-                   "3d": UavDimension.TEXTURE3D}[tex.dimension]
-        allowed = {"1d": (UavDimension.TEXTURE1D, UavDimension.TEXTURE1DARRAY),
-                   "2d": (UavDimension.TEXTURE2D, UavDimension.TEXTURE2DARRAY),
-                   "3d": (UavDimension.TEXTURE3D,)}[tex.dimension]
-        if dim not in allowed:
-            raise _err(api, f"ViewDimension {dim.name} does not match the {type(tex).__name__}.",
-                       2097342, "CREATEUNORDEREDACCESSVIEW_INVALIDDESC")
-        self.view_dimension = dim
-        ids = (2097344, "CREATEUNORDEREDACCESSVIEW_INVALIDDIMENSIONS")
-        self.mip_slice = _uint(d.mip_slice, "MipSlice")
-        if self.mip_slice >= tex.mip_levels:
-            raise _err(api, f"MipSlice ({self.mip_slice}) is invalid; the resource has "
-                       f"{tex.mip_levels} mip level(s).", *ids)
+                   "3d": UavDimension.TEXTURE3D}[tex.dimension]   # NULL desc: mip 0, everything
+        dim = self.view_dimension = rules.dimension(d.view_dimension, tex, default)
+        self.mip_slice = rules.mip_slice(d.mip_slice, tex)
         if dim is UavDimension.TEXTURE3D:        # FirstWSlice / WSize
-            depth = tex.mip_size(self.mip_slice)[2]
-            self.first_array_slice, self.array_size = _range(api, d.first_array_slice, d.array_size,
-                                                             depth, "w slice", ids)
+            self.first_array_slice, self.array_size = rules.range(
+                d.first_array_slice, d.array_size, tex.mip_size(self.mip_slice)[2], "w slice")
         elif dim.name.endswith("ARRAY"):
-            self.first_array_slice, self.array_size = _range(api, d.first_array_slice, d.array_size,
-                                                             tex.array_size, "array slice", ids)
+            self.first_array_slice, self.array_size = rules.range(d.first_array_slice, d.array_size,
+                                                                  tex.array_size)
         else:
             self.first_array_slice, self.array_size = 0, 1
         self.desc = replace(d, format=self.format, view_dimension=dim, mip_slice=self.mip_slice,
