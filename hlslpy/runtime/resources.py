@@ -17,6 +17,7 @@ from ..pipeline.states import SamplerDesc
 from . import sampling
 from .errors import RuntimeShaderError
 from .sampling import TextureData
+from .uav import RWStructuredBufferView
 
 
 class Sampler:
@@ -190,33 +191,20 @@ def texel(x: Any, k: int) -> Any:
     return a[..., :k]
 
 
-class StructuredBufferView:
-    """A ``StructuredBuffer<T>`` / ``RWStructuredBuffer<T>`` view over decoded elements.
-
-    ``fields`` maps each member (runtime key ``m_<name>``, or ``""`` for a non-struct element
-    type) to an array with the element index first.  Reads past the end return 0, writes past
-    the end are dropped (D3D11.3 5.3.3 out-of-bounds UAV/SRV access).
-    """
+class StructuredBufferView(RWStructuredBufferView):
+    """A ``StructuredBuffer<T>`` over element columns: ``fields`` maps each member (runtime
+    key ``m_<name>``, or ``""`` for a non-struct element type) to an array with the element
+    index first.  The same reader the pipeline binds for structured SRVs (reads past the end
+    return 0, D3D11.3 5.3.3), over a copy of the columns."""
 
     def __init__(self, fields: dict[str, np.ndarray], count: int, *, name: str = "buffer"):
-        self.fields = {k: np.asarray(v) for k, v in fields.items()}
-        self.count = int(count)
-        self.name = name
-
-    def hlsl_load(self, c: Any, m: Any, index: Any) -> Any:
-        i = np.asarray(index).astype(np.int64)
-        ok = (i >= 0) & (i < self.count)
-        safe = np.where(ok, i, 0)
-        out = {}
-        for k, arr in self.fields.items():
-            v = arr[safe] if self.count else np.zeros(i.shape + arr.shape[1:], arr.dtype)
-            if not np.all(ok):
-                v = np.where(ok.reshape(ok.shape + (1,) * (v.ndim - ok.ndim)), v, np.zeros((), v.dtype))
-            out[k] = v
-        return out[""] if list(out) == [""] else out
-
-    hlsl_Load = hlsl_load
-
-    def hlsl_GetDimensions(self, c: Any, m: Any) -> tuple:
-        stride = sum(int(np.prod(a.shape[1:], dtype=np.int64)) * a.dtype.itemsize for a in self.fields.values())
-        return (None, np.uint32(self.count), np.uint32(stride))
+        cols = {k: np.asarray(v)[:count] for k, v in fields.items()}
+        if list(cols) == [""]:
+            data = np.ascontiguousarray(cols[""])
+        else:
+            dtype = np.dtype([(k[2:] if k.startswith("m_") else k, a.dtype, a.shape[1:])
+                              for k, a in cols.items()])
+            data = np.zeros(int(count), dtype)
+            for k, a in cols.items():
+                data[k[2:] if k.startswith("m_") else k] = a
+        super().__init__(data, name=name, writable=False)
