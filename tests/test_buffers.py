@@ -260,3 +260,38 @@ def test_unbound_buffer_srvs_read_zero_when_not_strict():
     with pytest.warns(UserWarning, match="SHADERRESOURCEVIEW_NOT_SET"):
         ctx.dispatch(1)
     assert out.to_numpy(np.uint32).tolist() == [1, 1, 1, 1]
+
+
+def test_append_structured_buffer_of_nested_structs_and_interlocked_on_a_member():
+    dev, ctx, cs = _cs(r"""
+        struct Hit { uint id; float3 p[2]; };
+        struct Node { Hit hit; row_major float2x2 m; uint count; };
+        AppendStructuredBuffer<Node> hits : register(u0);
+        RWStructuredBuffer<Node> tally : register(u1);
+        [numthreads(16, 1, 1)]
+        void main(uint3 id : SV_DispatchThreadID) {
+            if (id.x % 3 == 0) {
+                Node n;
+                n.hit.id = id.x;
+                n.hit.p[0] = float3(id.x, 0, 1);
+                n.hit.p[1] = float3(0, id.x, 2);
+                n.m = float2x2(1, 2, 3, id.x);
+                n.count = 0;
+                hits.Append(n);
+            }
+            InterlockedAdd(tally[0].count, 1);
+        }""")
+    dt = element_dtype(_element_type(cs, "hits"))
+    assert dt.itemsize == 4 + 24 + 16 + 4
+    mk = dict(bind_flags="UNORDERED_ACCESS", misc_flags="BUFFER_STRUCTURED", structure_byte_stride=dt.itemsize)
+    hb = dev.create_buffer(BufferDesc(dt.itemsize * 8, **mk))
+    tb = dev.create_buffer(BufferDesc(dt.itemsize, **mk))
+    hu = dev.create_unordered_access_view(hb, UnorderedAccessViewDesc(num_elements=8, flags="APPEND"))
+    ctx.cs_set_unordered_access_views(0, [hu, dev.create_unordered_access_view(tb)], [0, 0])
+    ctx.dispatch(1)
+    got = hb.to_numpy().view(dt)[:hu.counter]
+    ids = [i for i in range(16) if i % 3 == 0]
+    assert hu.counter == len(ids) and got["hit"]["id"].tolist() == ids         # lane order
+    assert got["hit"]["p"][:, 1, 1].tolist() == ids and got["hit"]["p"][:, 0, 2].tolist() == [1] * len(ids)
+    assert got["m"].tolist() == [[[1, 2], [3, i]] for i in ids]                 # row_major: rows
+    assert tb.to_numpy().view(dt)["count"].tolist() == [16]

@@ -10,7 +10,7 @@ import hlslpy
 from hlslpy.pipeline.context import PipelineWarning
 from hlslpy.pipeline.errors import PipelineError
 from hlslpy.pipeline.ia import InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, Texture2DDesc
+from hlslpy.pipeline.resources import BufferDesc, ShaderResourceViewDesc, Texture2DDesc
 from hlslpy.pipeline.stream_output import SO_NO_RASTERIZED_STREAM, SODeclarationEntry
 
 VS = r"""
@@ -173,6 +173,14 @@ def test_so_targets_and_vertex_buffers_hazards_force_the_input_to_null():
     with pytest.warns(PipelineWarning, match="DEVICE_IASETVERTEXBUFFERS_HAZARD"):
         ctx.ia_set_vertex_buffers(1, [buf], [16], [0])
     assert ctx.state.vertex_buffers[1] is None
+    both = dev.create_buffer(BufferDesc(64, bind_flags="STREAM_OUTPUT | SHADER_RESOURCE"))
+    srv = dev.create_shader_resource_view(both, ShaderResourceViewDesc("R32_FLOAT", "BUFFER", num_elements=16))
+    ctx.vs_set_shader_resources(0, [srv])
+    with pytest.warns(PipelineWarning, match="SO buffer is still bound on input .VS slot 0"):
+        ctx.so_set_targets([both], [0])
+    with pytest.warns(PipelineWarning, match="still bound on output! Forcing to NULL"):
+        ctx.vs_set_shader_resources(0, [srv])
+    assert ctx.state.stages["vs"].shader_resources[0] is None
     plain = dev.create_buffer(BufferDesc(64, bind_flags="VERTEX_BUFFER"))
     with pytest.raises(PipelineError, match="D3D11_BIND_STREAM_OUTPUT"):
         ctx.so_set_targets([plain], [0])

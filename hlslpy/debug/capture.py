@@ -270,7 +270,8 @@ def _recorder(cap: Capture, target: str, name: str, fn: Callable[..., Any]) -> C
             return result
         if name == "map":
             return result
-        if name.startswith("create_") and "_shader" in name and hasattr(result, "shader"):
+        if name.startswith("create_") and name.endswith(("_shader", "_shader_with_stream_output")) \
+                and hasattr(result, "shader"):
             # store the compiled shader's sources, not a path: captures are self-contained
             args = (result.shader, *args[1:])
         cap._record(target, name, args, kwargs, result)

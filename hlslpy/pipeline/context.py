@@ -820,7 +820,8 @@ class DeviceContext:
         resource = srv.resource
         uavs = list(st.om_uavs) + list(st.stages["cs"].unordered_access_views)
         return (any(r is not None and r.resource is resource for r in st.render_targets)
-                or any(u is not None and u.resource is resource for u in uavs))
+                or any(u is not None and u.resource is resource for u in uavs)
+                or any(t is resource for t in st.so_targets))
 
     def om_set_blend_state(self, state: BlendState | BlendDesc | None,
                            blend_factor: Sequence[float] | None = None,

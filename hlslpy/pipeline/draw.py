@@ -105,8 +105,8 @@ from .resources import (
     DepthStencilView,
     RenderTargetView,
     SrvDimension,
-    UavBindingError,
     UnorderedAccessView,
+    ViewBindingError,
 )
 from .states import (
     BlendDesc,
@@ -117,6 +117,7 @@ from .states import (
     FillMode,
     RasterizerDesc,
 )
+from .stream_output import SO_BUFFER_SLOT_COUNT
 
 __all__ = ["DrawCall", "PipelineState", "StageBindings", "draw", "MAX_QUADS_PER_CHUNK"]
 
@@ -182,7 +183,7 @@ class PipelineState:
     #: OMSetRenderTargetsAndUnorderedAccessViews: UAV slots u0..u7, numbered with the RTVs
     om_uavs: list[UnorderedAccessView | None] = field(default_factory=lambda: [None] * UAV_SLOTS)
     #: SOSetTargets: the stream-output buffers of slots 0..3
-    so_targets: list[Buffer | None] = field(default_factory=lambda: [None] * 4)
+    so_targets: list[Buffer | None] = field(default_factory=lambda: [None] * SO_BUFFER_SLOT_COUNT)
     #: the debugger's pixel probe (hlslpy.debug.pixel): records the pixel-shader inputs of every
     #: quad that covers one pixel; None in normal draws
     probe: Any = None
@@ -394,7 +395,7 @@ class _Bindings:
             return
         try:
             view, finish = uav.shader_view(otype, b.name)
-        except UavBindingError as e:
+        except ViewBindingError as e:
             raise PipelineError(f"{prefix}: slot u{slot} of the {unit} unit: {e}") from None
         self.resources[b.name] = view
         self._finish.append(finish)
@@ -422,7 +423,7 @@ def _srv_object(prefix: str, unit: str, slot: int, shader: Any, b: Any, view: An
         return view.texture_view()
     try:
         return view.shader_view(otype, b.name)
-    except UavBindingError as e:
+    except ViewBindingError as e:
         raise PipelineError(f"{prefix}: slot t{slot} of the {unit} unit: {e}") from None
 
 

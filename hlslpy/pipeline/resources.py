@@ -1588,7 +1588,7 @@ class ShaderResourceView(View):
     def shader_view(self, object_type: Any, name: str = "srv") -> Any:
         """The runtime object for a shader variable of ``object_type`` bound to this view: the
         sampled TextureView of a texture, or for a buffer its Buffer<T> / StructuredBuffer<S> /
-        ByteAddressBuffer reader (raises UavBindingError when the view does not fit)."""
+        ByteAddressBuffer reader (raises ViewBindingError when the view does not fit)."""
         if "Buffer" not in object_type.kind.value:
             return self.texture_view()
         view, _ = _buffer_shader_view(self, object_type, name, writable=False)
@@ -1896,8 +1896,8 @@ _SHADER_DTYPES = {"f": np.float32, "d": np.float64, "i": np.int32, "u": np.uint3
 _CHANNEL_KIND = {"f": Kind.FLOAT, "u": Kind.UINT, "i": Kind.SINT}
 
 
-class UavBindingError(PipelineError):
-    """A UAV that does not fit the shader variable it is bound to (the draw-time check)."""
+class ViewBindingError(PipelineError):
+    """A view that does not fit the shader variable it is bound to (the draw-time check)."""
 
 
 def _elem_info(t: Any) -> tuple[str, tuple[int, ...]]:
@@ -1914,19 +1914,19 @@ def _elem_info(t: Any) -> tuple[str, tuple[int, ...]]:
     if isinstance(t, T.ArrayType) and t.size:
         dt, sh = _elem_info(t.element)
         return dt, (t.size,) + sh
-    raise UavBindingError(f"{t} cannot be the element of an unordered access view here")
+    raise ViewBindingError(f"{t} cannot be the element of an unordered access view here")
 
 
-def _view_mismatch(view: View, kind: str, want: str, name: str) -> UavBindingError:
+def _view_mismatch(view: View, kind: str, want: str, name: str) -> ViewBindingError:
     """The draw-time error for a buffer view that is not what the shader declares."""
     got = ("a structured BUFFER" if view.structured else "a raw BUFFER" if view.raw_view
            else view.view_dimension.name)
     if isinstance(view, UnorderedAccessView):
-        return UavBindingError(
+        return ViewBindingError(
             f"The Unordered Access View dimension declared in the shader code ({kind}, "
             f"{want}) does not match the view bound for {name} ({got}). "
             "[ EXECUTION ERROR: DEVICE_UNORDEREDACCESSVIEW_DIMENSION_MISMATCH ]")
-    return UavBindingError(
+    return ViewBindingError(
         f"The Shader Resource View declared in the shader code for {name} ({kind}, {want}) does "
         f"not match the view bound ({got}). [ EXECUTION ERROR: "
         "DEVICE_SHADERRESOURCEVIEW_BUFFER_TYPE_MISMATCH ]")
@@ -1958,17 +1958,17 @@ def _buffer_shader_view(view: View, t: Any, name: str, *, writable: bool) -> tup
         try:
             dtype = element_dtype(elem)
         except LayoutError as e:
-            raise UavBindingError(f"{name}: {e.message}") from None
+            raise ViewBindingError(f"{name}: {e.message}") from None
         if dtype.itemsize != view.element_stride:
             which = "UNORDEREDACCESSVIEW" if writable else "SHADERRESOURCEVIEW"
-            raise UavBindingError(
+            raise ViewBindingError(
                 f"The shader expects a structure stride of {dtype.itemsize} bytes for {name} "
                 f"(sizeof({elem})), but the view's Buffer has StructureByteStride "
                 f"{view.element_stride}. [ EXECUTION ERROR: "
                 f"DEVICE_{which}_STRUCTURE_STRIDE_MISMATCH ]")
         flags = getattr(view, "flags", 0)
         if kind in ("AppendStructuredBuffer", "ConsumeStructuredBuffer") and not flags & BufferUavFlag.APPEND:
-            raise UavBindingError(f"{name} is an {kind}: its view must be created with "
+            raise ViewBindingError(f"{name} is an {kind}: its view must be created with "
                                   "D3D11_BUFFER_UAV_FLAG_APPEND.")
         data = records(view.buffer_bytes(), dtype)
         counter = getattr(view, "counter", 0)
@@ -1998,7 +1998,7 @@ def _check_return_type(view: View, kind: str, elem: Any, dt: str, name: str) -> 
     wanted = {"f": "float", "u": "uint", "i": "int"}.get(dt)
     if info.shader_type != wanted:
         which = "UNORDEREDACCESSVIEW" if isinstance(view, UnorderedAccessView) else "SHADERRESOURCEVIEW"
-        raise UavBindingError(
+        raise ViewBindingError(
             f"{name} is declared {kind}<{elem}> ({wanted} components), but the view's format "
             f"{view.format.label} returns {info.shader_type} values. [ EXECUTION ERROR: "
             f"DEVICE_{which}_RETURN_TYPE_MISMATCH ]")
@@ -2018,7 +2018,7 @@ def _uav_shader_view(uav: UnorderedAccessView, t: Any, name: str) -> tuple[Any, 
     if kind in _STRUCTURED_KINDS or kind in _RAW_KINDS:
         return _buffer_shader_view(uav, t, name, writable=True)
     if kind not in _UAV_DIMENSION_OF:
-        raise UavBindingError(f"{name} is a {kind}; shader access to it is not supported yet")
+        raise ViewBindingError(f"{name} is a {kind}; shader access to it is not supported yet")
     want = _UAV_DIMENSION_OF[kind][0]
     if uav.view_dimension is not want or uav.structured or uav.raw_view:
         raise _view_mismatch(uav, kind, want.name, name)
@@ -2026,7 +2026,7 @@ def _uav_shader_view(uav: UnorderedAccessView, t: Any, name: str) -> tuple[Any, 
     elem = t.element if t.element is not None else T.VectorType(T.ScalarKind.FLOAT, 4)
     dt, shape = _elem_info(elem)
     if len(shape) > 1:
-        raise UavBindingError(f"{name}: a typed UAV element must be a scalar or a vector, not {elem}")
+        raise ViewBindingError(f"{name}: a typed UAV element must be a scalar or a vector, not {elem}")
     k = shape[0] if shape else 1
     info = _check_return_type(uav, kind, elem, dt, name)
     dtype = np.dtype(_SHADER_DTYPES[dt])
