@@ -105,8 +105,8 @@ from .resources import (
     DepthStencilView,
     RenderTargetView,
     SrvDimension,
-    UavBindingError,
     UnorderedAccessView,
+    ViewBindingError,
 )
 from .states import (
     BlendDesc,
@@ -117,6 +117,7 @@ from .states import (
     FillMode,
     RasterizerDesc,
 )
+from .stream_output import SO_BUFFER_SLOT_COUNT
 
 __all__ = ["DrawCall", "PipelineState", "StageBindings", "draw", "MAX_QUADS_PER_CHUNK"]
 
@@ -181,6 +182,8 @@ class PipelineState:
     depth_stencil_view: DepthStencilView | None = None
     #: OMSetRenderTargetsAndUnorderedAccessViews: UAV slots u0..u7, numbered with the RTVs
     om_uavs: list[UnorderedAccessView | None] = field(default_factory=lambda: [None] * UAV_SLOTS)
+    #: SOSetTargets: the stream-output buffers of slots 0..3
+    so_targets: list[Buffer | None] = field(default_factory=lambda: [None] * SO_BUFFER_SLOT_COUNT)
     #: the debugger's pixel probe (hlslpy.debug.pixel): records the pixel-shader inputs of every
     #: quad that covers one pixel; None in normal draws
     probe: Any = None
@@ -217,6 +220,10 @@ class DrawStats:
     pixels_shaded: int = 0
     pixels_written: int = 0
     chunks: int = 0
+    #: stream output (the D3D11_QUERY_SO_STATISTICS pair): NumPrimitivesWritten and
+    #: PrimitivesStorageNeeded
+    so_primitives_written: int = 0
+    so_primitives_needed: int = 0
 
 
 # --------------------------------------------------------------------------------------------
@@ -358,10 +365,11 @@ class _Bindings:
                                             f"{stage.upper()}SetShaderResources({slot}, ...), or "
                                             "create_device(strict=False) to read zeros.)")
                     warn(text)
-                    self.resources[b.name] = _zero_view(b.type)
+                    otype = _object_type(shader, b.name)
+                    self.resources[b.name] = (_null_uav(otype, b.name) if _is_buffer(otype)
+                                              else _zero_view(b.type))
                     continue
-                _check_view_dimension(prefix, unit, slot, b.type, view)
-                self.resources[b.name] = view.texture_view()
+                self.resources[b.name] = _srv_object(prefix, unit, slot, shader, b, view)
             else:
                 self._bind_uav(prefix, unit, stage, shader, b, slot, uavs, strict, warn)
 
@@ -371,7 +379,7 @@ class _Bindings:
             raise PipelineError(f"{prefix}: {b.name} ({b.type}, register {b.register}) is an "
                                 f"unordered access view, but the {unit} stage has no UAV slots: "
                                 "Direct3D 11.0 binds UAVs to pixel and compute shaders only.")
-        otype = next(r.type for r in shader.program.resources if r.name == b.name)
+        otype = _object_type(shader, b.name)
         uav = uavs[slot] if slot < len(uavs) else None
         if uav is None:
             call = ("OMSetRenderTargetsAndUnorderedAccessViews" if stage == "ps"
@@ -390,7 +398,7 @@ class _Bindings:
             return
         try:
             view, finish = uav.shader_view(otype, b.name)
-        except UavBindingError as e:
+        except ViewBindingError as e:
             raise PipelineError(f"{prefix}: slot u{slot} of the {unit} unit: {e}") from None
         self.resources[b.name] = view
         self._finish.append(finish)
@@ -402,18 +410,44 @@ class _Bindings:
         self._finish.clear()
 
 
+def _object_type(shader: Any, name: str) -> Any:
+    return next(r.type for r in shader.program.resources if r.name == name)
+
+
+def _is_buffer(otype: Any) -> bool:
+    return "Buffer" in otype.kind.value
+
+
+def _srv_object(prefix: str, unit: str, slot: int, shader: Any, b: Any, view: Any) -> Any:
+    """The runtime object of a bound SRV: a texture's TextureView, or a buffer's reader."""
+    otype = _object_type(shader, b.name)
+    if not _is_buffer(otype):
+        _check_view_dimension(prefix, unit, slot, b.type, view)
+        return view.texture_view()
+    try:
+        return view.shader_view(otype, b.name)
+    except ViewBindingError as e:
+        raise PipelineError(f"{prefix}: slot t{slot} of the {unit} unit: {e}") from None
+
+
 def _null_uav(otype: Any, name: str) -> Any:
-    """What an unbound UAV is: reads 0, writes are dropped (no elements, all out of bounds)."""
+    """What an unbound UAV or buffer SRV is: reads 0, writes are dropped (no elements, all
+    out of bounds)."""
     from ..codegen.emit import dt_of
+    from ..runtime.buffers import ByteAddressBufferView
     from ..runtime.core import DTYPES
 
     elem = otype.element if otype.element is not None else T.VectorType(T.ScalarKind.FLOAT, 4)
     kind = otype.kind.value
     if "Structured" in kind:
-        return RWStructuredBufferView(np.zeros(0, np.uint32), name=name)
+        from ..runtime.structured import element_dtype, records
+        data = records(np.zeros(0, np.uint8), element_dtype(elem))
+        return RWStructuredBufferView(data, name=name, element=elem)
+    if "ByteAddress" in kind:
+        return ByteAddressBufferView(np.zeros(0, np.uint32), name=name)
     dims = {"RWTexture1D": 1, "RWTexture1DArray": 2, "RWTexture2D": 2, "RWTexture2DArray": 3,
             "RWTexture3D": 3}.get(kind, 1)
-    k = T.component_count(elem)
+    k = 4 if kind == "Buffer" else T.component_count(elem)   # Buffer<T> SRVs hand back texels
     shape = (0,) * dims + ((k,) if k > 1 else ())
     return RWTextureView(np.zeros(shape, DTYPES[dt_of(elem)]), dims=dims, name=name)
 
@@ -485,6 +519,10 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
                             "when drawing, but none is currently bound. [ EXECUTION ERROR #341: "
                             "DEVICE_DRAW_VERTEX_SHADER_NOT_SET ]")
     gs = state.gs
+    so_decl = gs.stream_output if gs is not None else None
+    if gs is not None and gs.passthrough:
+        gs = None                   # stream output of the VS's own outputs: no GS runs (14.2)
+    rasterize = so_decl is None or so_decl.rasterized_stream == 0
     vsr = vs.shader.reflection
     layout = state.input_layout
     fetched_inputs = [e for e in vsr.inputs if _sv(e) not in _IA_GENERATED]
@@ -508,7 +546,7 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
     last = gs.shader.reflection if gs is not None else vsr
     last_name = "Geometry Shader" if gs is not None else "Vertex Shader"
     pos_elem = next((e for e in last.outputs if _sv(e) == "SV_POSITION"), None)
-    if pos_elem is None:
+    if pos_elem is None and rasterize:
         raise PipelineError(f"ID3D11DeviceContext::{api}: Rasterization requires a system value "
                             "SV_Position output from the last stage before the rasterizer, but the "
                             f"{last_name} does not write one. [ EXECUTION ERROR #362: "
@@ -565,7 +603,8 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
 
     # ---- geometry shader (13) ------------------------------------------------------------------
     if gs is None:
-        clip_pos = np.asarray(_output_value(vs_out, pos_elem), _F32).reshape(nv, 4)
+        clip_pos = (np.asarray(_output_value(vs_out, pos_elem), _F32).reshape(nv, 4)
+                    if pos_elem is not None else np.zeros((nv, 4), _F32))
         geo = _Geometry(prims.kind, "Vertex Shader", list(vsr.outputs), vs_out, nv, clip_pos,
                         local, prims.primitive_id)
     else:
@@ -573,6 +612,14 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
                               warn, stats)
         if geo.count == 0:
             return stats
+
+    # ---- stream output (14) --------------------------------------------------------------------
+    if so_decl is not None:
+        values = {e.semantic: _output_value(geo.values, e) for e in geo.outputs}
+        stats.so_primitives_written, stats.so_primitives_needed = so_decl.write(
+            state.so_targets, values, geo.local)
+    if not rasterize:
+        return stats                # D3D11_SO_NO_RASTERIZED_STREAM (or another stream)
 
     # ---- targets -------------------------------------------------------------------------------
     rtvs = list(state.render_targets)
@@ -1004,7 +1051,8 @@ def _geometry_stage(state: PipelineState, gs: Any, vsr: Any, vs_out: dict[str, A
     if vcount == 0 or primitives.shape[0] == 0:
         return _Geometry(kind, "Geometry Shader", list(refl.outputs), values, 0,
                          np.zeros((0, 4), _F32), primitives, np.zeros(0, np.uint32))
-    clip_pos = np.asarray(values[pos_elem.semantic], _F32).reshape(vcount, 4)
+    clip_pos = (np.asarray(values[pos_elem.semantic], _F32).reshape(vcount, 4)
+                if pos_elem is not None else np.zeros((vcount, 4), _F32))
     lead = primitives[:, 0]
 
     def per_primitive(sv: str) -> np.ndarray | None:

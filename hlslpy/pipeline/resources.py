@@ -46,14 +46,14 @@ from .states import _parse_enum
 
 __all__ = [
     "Usage", "BindFlag", "CpuAccessFlag", "ResourceMiscFlag", "MapType", "MapFlag",
-    "DsvFlag", "BufferUavFlag", "SrvDimension", "RtvDimension", "DsvDimension", "UavDimension",
+    "DsvFlag", "BufferUavFlag", "BufferExSrvFlag", "SrvDimension", "RtvDimension", "DsvDimension", "UavDimension",
     "SampleDesc", "SubresourceData", "Box", "MappedSubresource",
     "BufferDesc", "Texture1DDesc", "Texture2DDesc", "Texture3DDesc",
     "ShaderResourceViewDesc", "RenderTargetViewDesc", "DepthStencilViewDesc",
     "UnorderedAccessViewDesc",
     "Resource", "Buffer", "Texture", "Texture1D", "Texture2D", "Texture3D",
     "View", "ShaderResourceView", "RenderTargetView", "DepthStencilView", "UnorderedAccessView",
-    "calc_subresource", "generate_mips", "save_png", "update_subresource",
+    "calc_subresource", "dsv_hazard", "generate_mips", "save_png", "update_subresource",
     "REQ_TEXTURE2D_U_OR_V_DIMENSION", "REQ_CONSTANT_BUFFER_BYTES",
 ]
 
@@ -219,6 +219,18 @@ class BufferUavFlag(IntFlag):
     @classmethod
     def parse(cls, value: Any) -> BufferUavFlag:
         return _flags(cls, value, ("D3D11_BUFFER_UAV_FLAG_",), "Flags")
+
+
+class BufferExSrvFlag(IntFlag):
+    """D3D11_BUFFEREX_SRV_FLAG: a raw (ByteAddressBuffer) shader resource view."""
+
+    NONE = 0
+    RAW = 0x1
+    D3D11_BUFFEREX_SRV_FLAG_RAW = 0x1
+
+    @classmethod
+    def parse(cls, value: Any) -> BufferExSrvFlag:
+        return _flags(cls, value, ("D3D11_BUFFEREX_SRV_FLAG_",), "Flags")
 
 
 class SrvDimension(IntEnum):
@@ -638,6 +650,9 @@ class Buffer(Resource):
         self.usage, self.bind_flags = d.usage, d.bind_flags
         self.cpu_access_flags, self.misc_flags = d.cpu_access_flags, d.misc_flags
         self.data = np.zeros(d.byte_width, dtype=np.uint8)
+        #: BufferFilledSize: where stream output appends next (SOSetTargets offset -1) and
+        #: what DrawAuto draws (14.4)
+        self.so_filled_size = 0
         if initial_data is not None:
             init = initial_data if isinstance(initial_data, SubresourceData) else SubresourceData(initial_data)
             src = _as_byte_array(init.sys_mem)
@@ -1224,14 +1239,28 @@ def update_subresource(resource: Resource, subresource: int, box: Box | None, da
 # view descriptions
 
 
+class _ViewDesc:
+    """Shared by the four view descriptions: enum fields given by name or number become
+    members (``_enums``: field -> its enum type), the format a Format."""
+
+    _enums: dict[str, Any] = {}
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "format", _format(self.format, "Format"))  # type: ignore[attr-defined]
+        for name, enum in self._enums.items():
+            object.__setattr__(self, name, enum.parse(getattr(self, name)))
+
+
 @dataclass(frozen=True)
-class ShaderResourceViewDesc:
+class ShaderResourceViewDesc(_ViewDesc):
     """D3D11_SHADER_RESOURCE_VIEW_DESC with the union flattened.
 
     ``view_dimension`` UNKNOWN means "what the resource is" (hlslpy convenience); ``mip_levels``
     -1 means all mips from ``most_detailed_mip`` (D3D11's ``(UINT)-1``); ``array_size`` -1 all
     slices from ``first_array_slice``; for cube arrays ``first_array_slice`` is First2DArrayFace
-    and ``array_size`` NumCubes.  Buffers use ``first_element``/``num_elements``.
+    and ``array_size`` NumCubes.  Buffers use ``first_element``/``num_elements`` (elements of
+    the view's format, of the structure stride, or 4-byte words for raw views) and, with
+    BUFFEREX, ``flags`` (D3D11_BUFFEREX_SRV_FLAG_RAW).
     """
 
     format: Format | str | int = Format.UNKNOWN
@@ -1242,14 +1271,13 @@ class ShaderResourceViewDesc:
     array_size: int = -1
     first_element: int = 0
     num_elements: int = 0
+    flags: BufferExSrvFlag | str | int = BufferExSrvFlag.NONE
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "format", _format(self.format, "Format"))
-        object.__setattr__(self, "view_dimension", SrvDimension.parse(self.view_dimension))
+    _enums = {"view_dimension": SrvDimension, "flags": BufferExSrvFlag}
 
 
 @dataclass(frozen=True)
-class RenderTargetViewDesc:
+class RenderTargetViewDesc(_ViewDesc):
     """D3D11_RENDER_TARGET_VIEW_DESC, union flattened (``array_size`` -1: all the rest;
     ``first_w_slice``/``w_size`` for 3D)."""
 
@@ -1261,13 +1289,11 @@ class RenderTargetViewDesc:
     first_element: int = 0
     num_elements: int = 0
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "format", _format(self.format, "Format"))
-        object.__setattr__(self, "view_dimension", RtvDimension.parse(self.view_dimension))
+    _enums = {"view_dimension": RtvDimension}
 
 
 @dataclass(frozen=True)
-class DepthStencilViewDesc:
+class DepthStencilViewDesc(_ViewDesc):
     """D3D11_DEPTH_STENCIL_VIEW_DESC, union flattened; ``flags`` are D3D11_DSV_FLAGs."""
 
     format: Format | str | int = Format.UNKNOWN
@@ -1277,14 +1303,11 @@ class DepthStencilViewDesc:
     first_array_slice: int = 0
     array_size: int = -1
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "format", _format(self.format, "Format"))
-        object.__setattr__(self, "view_dimension", DsvDimension.parse(self.view_dimension))
-        object.__setattr__(self, "flags", DsvFlag.parse(self.flags))
+    _enums = {"view_dimension": DsvDimension, "flags": DsvFlag}
 
 
 @dataclass(frozen=True)
-class UnorderedAccessViewDesc:
+class UnorderedAccessViewDesc(_ViewDesc):
     """D3D11_UNORDERED_ACCESS_VIEW_DESC, union flattened: ``first_element``/``num_elements``/
     ``flags`` (D3D11_BUFFER_UAV_FLAGs) for buffers, ``mip_slice``, ``first_array_slice``/
     ``array_size`` (-1: all the rest) for texture arrays, FirstWSlice/WSize for 3D textures."""
@@ -1298,9 +1321,7 @@ class UnorderedAccessViewDesc:
     num_elements: int = 0
     flags: int = 0
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "format", _format(self.format, "Format"))
-        object.__setattr__(self, "view_dimension", UavDimension.parse(self.view_dimension))
+    _enums = {"view_dimension": UavDimension}
 
 
 # --------------------------------------------------------------------------------------------
@@ -1326,6 +1347,9 @@ class View:
     resource: Resource
     format: Format
     kind = "view"
+    view_dimension: Any
+    first_element = num_elements = element_stride = 0
+    structured = raw_view = False
 
     def to_numpy(self) -> np.ndarray:
         """The view's first subresource decoded (see Texture.to_numpy)."""
@@ -1339,6 +1363,12 @@ class View:
         mip, sl = self._first_subresource()
         return tex.raw_subresource(mip, sl)
 
+    def buffer_bytes(self) -> np.ndarray:
+        """The viewed bytes of a Buffer view (a writable view of the buffer's memory)."""
+        assert isinstance(self.resource, Buffer)
+        lo = self.first_element * self.element_stride
+        return self.resource.data[lo:lo + self.num_elements * self.element_stride]
+
     def _texture(self) -> Texture:
         if not isinstance(self.resource, Texture):
             raise PipelineError(f"this {self.kind} views a Buffer; use resource.to_numpy()")
@@ -1346,15 +1376,6 @@ class View:
 
     def _first_subresource(self) -> tuple[int, int]:
         raise NotImplementedError
-
-
-def _view_format(api: str, resource: Resource, fmt: Format, kind: str) -> Format:
-    if isinstance(resource, Buffer):
-        return fmt
-    try:
-        return check_view_format(resource.format, fmt, kind)  # type: ignore[attr-defined]
-    except ValueError as e:
-        raise PipelineError(str(e)) from None
 
 
 def _range(api: str, first: int, n: int, total: int, what: str, msg: tuple[int, str]) -> tuple[int, int]:
@@ -1369,98 +1390,209 @@ def _range(api: str, first: int, n: int, total: int, what: str, msg: tuple[int, 
     return first, n
 
 
+@dataclass(frozen=True)
+class _ViewRules:
+    """What ID3D11Device::Create<word>View checks, as data: the bind flag the resource needs,
+    the view dimensions each resource dimension allows, and the debug layer's message ids
+    (INVALIDRESOURCE, INVALIDDESC, INVALIDFORMAT, INVALIDDIMENSIONS).  The view classes run
+    these checks in D3D11's order; every message is worded once, here."""
+
+    word: str                                   # "ShaderResource" -> ShaderResourceView
+    kind: str                                   # formats.check_view_format's view kind
+    bind: BindFlag
+    ids: tuple[int, int, int, int]
+    allowed: dict[str, tuple[IntEnum, ...]]     # resource dimension -> view dimensions
+    textures_only: bool = False
+    raw_flag: str = ""                          # the flag that makes a raw Buffer view
+    raw_how: str = ""                           # how a raw view is made, for hints
+    desc_fields: str = "Format, FirstElement, NumElements"
+
+    @property
+    def api(self) -> str:
+        return f"ID3D11Device::Create{self.word}View"
+
+    def err(self, what: str, text: str) -> PipelineError:
+        """``what``: resource, desc, format or dimensions (the D3D11 message's suffix)."""
+        k = ("resource", "desc", "format", "dimensions").index(what)
+        return _err(self.api, text, self.ids[k], f"CREATE{self.word.upper()}VIEW_INVALID{what.upper()}")
+
+    def resource(self, resource: Any) -> None:
+        """The resource's type and bind flag."""
+        if self.textures_only and not isinstance(resource, Texture):
+            raise self.err("resource", f"A {self.word}View of a {type(resource).__name__} is not "
+                           "supported.")
+        if not isinstance(resource, Resource):
+            raise PipelineError(f"{self.api}: pResource must be a Buffer or a texture, not "
+                                f"{type(resource).__name__}")
+        if not resource.bind_flags & self.bind:
+            article = "An" if self.word[0] in "AEIOU" else "A"
+            raise self.err("resource", f"{article} {self.word}View cannot be created of a Resource "
+                           f"that did not specify the D3D11_BIND_{self.bind.name} BindFlag.")
+
+    def texture_format(self, tex: Texture, fmt: Format) -> Format:
+        """The view's format: a typed member of the texture's family (UNKNOWN: the texture's)."""
+        if fmt is Format.UNKNOWN and tex.info.is_typeless:
+            raise self.err("format", f"The Format (0x0, UNKNOWN) is invalid for a view of the "
+                           f"typeless Resource {tex.format.label}; a fully typed member of its "
+                           "family is needed.")
+        return self.supported(tex.format, fmt)
+
+    def supported(self, resource_format: Format, fmt: Format) -> Format:
+        try:
+            return check_view_format(resource_format, fmt, self.kind)
+        except ValueError as e:
+            raise PipelineError(str(e)) from None
+
+    def dimension(self, dim: Any, tex: Texture, default: Any) -> Any:
+        """The view dimension (UNKNOWN: ``default``), allowed for the texture's dimension."""
+        dim = default if dim.name == "UNKNOWN" else dim
+        cube = "CUBE" in dim.name
+        if dim not in self.allowed.get(tex.dimension, ()) or (cube and not getattr(tex, "is_cube", False)):
+            note = " (not created with D3D11_RESOURCE_MISC_TEXTURECUBE)" if cube else ""
+            raise self.err("desc", f"ViewDimension {dim.name} does not match the "
+                           f"{type(tex).__name__}{note}.")
+        return dim
+
+    def mip_slice(self, value: int, tex: Texture) -> int:
+        mip = _uint(value, "MipSlice")
+        if mip >= tex.mip_levels:
+            raise self.err("dimensions", f"MipSlice ({mip}) is invalid; the resource has "
+                           f"{tex.mip_levels} mip level(s).")
+        return mip
+
+    def range(self, first: int, n: int, total: int, what: str = "array slice") -> tuple[int, int]:
+        """[first, first + n) within ``total`` mips, slices or w slices (n -1: the rest)."""
+        return _range(self.api, first, n, total, what,
+                      (self.ids[3], f"CREATE{self.word.upper()}VIEW_INVALIDDIMENSIONS"))
+
+    def buffer_layout(self, buf: Buffer, fmt: Format, raw: bool, null_desc: bool,
+                      counter: bool = False) -> tuple[Format, int, bool]:
+        """(format, element stride, structured) of a raw, structured or typed Buffer view;
+        ``counter`` is a UAV's APPEND/COUNTER flag (structured views only)."""
+        structured = bool(buf.misc_flags & ResourceMiscFlag.BUFFER_STRUCTURED)
+        if null_desc and not structured:
+            raise self.err("desc", f"A Buffer {self.word}View needs a description "
+                           f"({self.desc_fields}) unless the Buffer is structured.")
+        if raw:
+            if fmt is not Format.R32_TYPELESS or not buf.misc_flags & ResourceMiscFlag.BUFFER_ALLOW_RAW_VIEWS:
+                raise self.err("desc", f"A raw {self.word}View ({self.raw_flag}) needs Format "
+                               "DXGI_FORMAT_R32_TYPELESS and a Buffer created with "
+                               "D3D11_RESOURCE_MISC_BUFFER_ALLOW_RAW_VIEWS.")
+            if counter:
+                raise self.err("desc", "A raw view cannot have a hidden counter (APPEND/COUNTER "
+                               "flags are for structured Buffers).")
+            return Format.R32_TYPELESS, 4, False
+        if structured:
+            if fmt is not Format.UNKNOWN:
+                raise self.err("format", "A view of a structured Buffer must use Format UNKNOWN.")
+            return Format.UNKNOWN, buf.desc.structure_byte_stride, True
+        if counter:
+            raise self.err("desc", "D3D11_BUFFER_UAV_FLAG_APPEND/COUNTER need a structured Buffer "
+                           "(D3D11_RESOURCE_MISC_BUFFER_STRUCTURED).")
+        if fmt is Format.UNKNOWN:
+            raise self.err("format", "A typed Buffer view needs a Format.")
+        if format_info(fmt).is_typeless:
+            raise self.err("format", f"A typed Buffer view needs a fully typed Format, got "
+                           f"{fmt.label} (a raw view is {self.raw_how}).")
+        return self.supported(fmt, fmt), format_info(fmt).bytes_per_element, False
+
+    def elements(self, buf: Buffer, first: int, n: int, stride: int, null_desc: bool) -> tuple[int, int]:
+        """FirstElement / NumElements (0 with a NULL desc: the rest of the Buffer)."""
+        total = buf.byte_width // stride
+        first = _uint(first, "FirstElement")
+        n = _uint(n, "NumElements") or (total - first if null_desc else 0)
+        if n <= 0 or first + n > total:
+            raise self.err("dimensions", f"The element range [{first}, {first + n}) is invalid "
+                           f"for a Buffer of {total} elements of {stride} bytes.")
+        return first, n
+
+
+_TEXTURE_TARGETS = {"1d": ("TEXTURE1D", "TEXTURE1DARRAY"), "2d": ("TEXTURE2D", "TEXTURE2DARRAY")}
+_SRV_RULES = _ViewRules("ShaderResource", "SRV", BindFlag.SHADER_RESOURCE, (129, 126, 127, 128),
+                        _SRV_FOR, raw_flag="D3D11_BUFFEREX_SRV_FLAG_RAW",
+                        raw_how="BUFFEREX with D3D11_BUFFEREX_SRV_FLAG_RAW")
+_RTV_RULES = _ViewRules("RenderTarget", "RTV", BindFlag.RENDER_TARGET, (138, 135, 136, 137),
+                        {k: tuple(RtvDimension[n] for n in v) for k, v in _TEXTURE_TARGETS.items()},
+                        textures_only=True)
+_DSV_RULES = _ViewRules("DepthStencil", "DSV", BindFlag.DEPTH_STENCIL, (146, 143, 144, 145),
+                        {k: tuple(DsvDimension[n] for n in v) for k, v in _TEXTURE_TARGETS.items()},
+                        textures_only=True)
+_UAV_RULES = _ViewRules("UnorderedAccess", "UAV", BindFlag.UNORDERED_ACCESS,
+                        (2097341, 2097342, 2097343, 2097344),
+                        {"1d": (UavDimension.TEXTURE1D, UavDimension.TEXTURE1DARRAY),
+                         "2d": (UavDimension.TEXTURE2D, UavDimension.TEXTURE2DARRAY),
+                         "3d": (UavDimension.TEXTURE3D,)},
+                        raw_flag="D3D11_BUFFER_UAV_FLAG_RAW",
+                        raw_how="R32_TYPELESS with D3D11_BUFFER_UAV_FLAG_RAW",
+                        desc_fields="Format, FirstElement, NumElements, Flags")
+
+
 class ShaderResourceView(View):
     """ID3D11ShaderResourceView.  ``texture_view()`` is the runtime object shaders sample."""
 
     kind = "ShaderResourceView"
 
     def __init__(self, resource: Resource, desc: ShaderResourceViewDesc | None = None):
-        api = "ID3D11Device::CreateShaderResourceView"
-        if not isinstance(resource, Resource):
-            raise PipelineError(f"{api}: pResource must be a Buffer or a texture, not {type(resource).__name__}")
-        if not resource.bind_flags & BindFlag.SHADER_RESOURCE:
-            raise _err(api, "A ShaderResourceView cannot be created of a Resource that did not "
-                       "specify the D3D11_BIND_SHADER_RESOURCE BindFlag.", 129,
-                       "CREATESHADERRESOURCEVIEW_INVALIDRESOURCE")
+        rules = _SRV_RULES
+        rules.resource(resource)
         d = desc or ShaderResourceViewDesc()
         self.resource = resource
         self._cache: tuple[int, TextureView] | None = None
         if isinstance(resource, Buffer):
-            self._init_buffer(api, resource, d, desc is None)
+            self._init_buffer(resource, d, desc is None)
             return
         tex = resource
         assert isinstance(tex, Texture)
-        if d.format is Format.UNKNOWN and tex.info.is_typeless:
-            raise _err(api, f"The Format (0x0, UNKNOWN) is invalid for a view of the typeless "
-                       f"Resource {tex.format.label}; a fully typed member of its family is needed.",
-                       127, "CREATESHADERRESOURCEVIEW_INVALIDFORMAT")
-        self.format = _view_format(api, tex, d.format, "SRV")
-        dim = d.view_dimension
-        if dim is SrvDimension.UNKNOWN:
-            dim = _default_srv_dimension(tex)
-        if dim not in _SRV_FOR[tex.dimension] or (
-                dim in (SrvDimension.TEXTURECUBE, SrvDimension.TEXTURECUBEARRAY)
-                and not getattr(tex, "is_cube", False)):
-            raise _err(api, f"ViewDimension {dim.name} does not match the {type(tex).__name__}"
-                       f"{' (not created with D3D11_RESOURCE_MISC_TEXTURECUBE)' if 'CUBE' in dim.name else ''}.",
-                       126, "CREATESHADERRESOURCEVIEW_INVALIDDESC")
-        self.view_dimension = dim
-        self.most_detailed_mip, self.mip_levels = _range(
-            api, d.most_detailed_mip, d.mip_levels, tex.mip_levels, "mip",
-            (128, "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS"))
+        self.format = rules.texture_format(tex, d.format)
+        dim = self.view_dimension = rules.dimension(d.view_dimension, tex, _default_srv_dimension(tex))
+        self.most_detailed_mip, self.mip_levels = rules.range(d.most_detailed_mip, d.mip_levels,
+                                                              tex.mip_levels, "mip")
         if dim in (SrvDimension.TEXTURECUBE, SrvDimension.TEXTURECUBEARRAY):
             if dim is SrvDimension.TEXTURECUBE:
-                first, n = _range(api, d.first_array_slice, 6 if d.array_size == -1 else d.array_size * 6,
-                                  tex.array_size, "array slice", (128, "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS"))
+                cubes = 1 if d.array_size == -1 else d.array_size
             else:
                 cubes = (tex.array_size - d.first_array_slice) // 6 if d.array_size == -1 else d.array_size
-                first, n = _range(api, d.first_array_slice, cubes * 6, tex.array_size, "array slice",
-                                  (128, "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS"))
+            first, n = rules.range(d.first_array_slice, cubes * 6, tex.array_size)
             if n % 6:
-                raise _err(api, "A TextureCube view needs 6 faces per cube.", 128,
-                           "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS")
+                raise rules.err("dimensions", "A TextureCube view needs 6 faces per cube.")
         elif dim in _ARRAYED:
-            first, n = _range(api, d.first_array_slice, d.array_size, tex.array_size, "array slice",
-                              (128, "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS"))
+            first, n = rules.range(d.first_array_slice, d.array_size, tex.array_size)
         else:
-            first, n = _range(api, d.first_array_slice, 1 if d.array_size == -1 else d.array_size,
-                              tex.array_size, "array slice", (128, "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS"))
+            first, n = rules.range(d.first_array_slice, 1 if d.array_size == -1 else d.array_size,
+                                   tex.array_size)
             if n != 1:
-                raise _err(api, f"A {dim.name} view has one array slice, got {n}.", 128,
-                           "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS")
+                raise rules.err("dimensions", f"A {dim.name} view has one array slice, got {n}.")
         self.first_array_slice, self.array_size = first, n
         self.desc = replace(d, format=self.format, view_dimension=dim,
                             most_detailed_mip=self.most_detailed_mip, mip_levels=self.mip_levels,
                             first_array_slice=first, array_size=n)
 
-    def _init_buffer(self, api: str, buf: Buffer, d: ShaderResourceViewDesc, null_desc: bool) -> None:
-        structured = bool(buf.misc_flags & ResourceMiscFlag.BUFFER_STRUCTURED)
-        if null_desc and not structured:
-            raise _err(api, "A Buffer ShaderResourceView needs a description (Format, "
-                       "FirstElement, NumElements) unless the Buffer is structured.", 126,
-                       "CREATESHADERRESOURCEVIEW_INVALIDDESC")
-        if structured:
-            if d.format is not Format.UNKNOWN:
-                raise _err(api, "A view of a structured Buffer must use Format UNKNOWN.", 127,
-                           "CREATESHADERRESOURCEVIEW_INVALIDFORMAT")
-            stride = buf.desc.structure_byte_stride
-            self.format = Format.UNKNOWN
-        else:
-            if d.format is Format.UNKNOWN:
-                raise _err(api, "A typed Buffer view needs a Format.", 127,
-                           "CREATESHADERRESOURCEVIEW_INVALIDFORMAT")
-            self.format = d.format
-            stride = format_info(d.format).bytes_per_element
-        total = buf.byte_width // stride
-        n = d.num_elements or (total - d.first_element if null_desc else 0)
-        if n == 0 or d.first_element + n > total:
-            raise _err(api, f"The element range [{d.first_element}, {d.first_element + n}) is "
-                       f"invalid for a Buffer of {total} elements of {stride} bytes.", 128,
-                       "CREATESHADERRESOURCEVIEW_INVALIDDIMENSIONS")
-        self.view_dimension = SrvDimension.BUFFER
-        self.first_element, self.num_elements, self.element_stride = d.first_element, n, stride
-        self.desc = replace(d, format=self.format, view_dimension=SrvDimension.BUFFER,
-                            num_elements=n)
+    def _init_buffer(self, buf: Buffer, d: ShaderResourceViewDesc, null_desc: bool) -> None:
+        """D3D11_BUFFER_SRV / D3D11_BUFFEREX_SRV: typed, structured or raw (5.3.4-5.3.5)."""
+        rules = _SRV_RULES
+        dim = SrvDimension.BUFFER if d.view_dimension is SrvDimension.UNKNOWN else d.view_dimension
+        if dim not in _SRV_FOR["buffer"]:
+            raise rules.err("desc", f"ViewDimension {dim.name} does not match the Buffer (use "
+                            "D3D11_SRV_DIMENSION_BUFFER or D3D11_SRV_DIMENSION_BUFFEREX).")
+        flags = BufferExSrvFlag.parse(d.flags)
+        if flags and dim is not SrvDimension.BUFFEREX:
+            raise rules.err("desc", "D3D11_BUFFEREX_SRV_FLAG_RAW needs ViewDimension "
+                            "D3D11_SRV_DIMENSION_BUFFEREX.")
+        self.raw_view = bool(flags & BufferExSrvFlag.RAW)
+        self.format, stride, self.structured = rules.buffer_layout(buf, d.format, self.raw_view, null_desc)
+        first, n = rules.elements(buf, d.first_element, d.num_elements, stride, null_desc)
+        self.view_dimension = dim
+        self.first_element, self.num_elements, self.element_stride = first, n, stride
+        self.desc = replace(d, format=self.format, view_dimension=dim, num_elements=n, flags=flags)
+
+    def shader_view(self, object_type: Any, name: str = "srv") -> Any:
+        """The runtime object for a shader variable of ``object_type`` bound to this view: the
+        sampled TextureView of a texture, or for a buffer its Buffer<T> / StructuredBuffer<S> /
+        ByteAddressBuffer reader (raises ViewBindingError when the view does not fit)."""
+        if "Buffer" not in object_type.kind.value:
+            return self.texture_view()
+        view, _ = _buffer_shader_view(self, object_type, name, writable=False)
+        return view
 
     def _first_subresource(self) -> tuple[int, int]:
         return self.most_detailed_mip, self.first_array_slice
@@ -1468,8 +1600,8 @@ class ShaderResourceView(View):
     def texture_view(self) -> TextureView:
         """The runtime TextureView over the decoded subresources (rebuilt after any write)."""
         if isinstance(self.resource, Buffer):
-            raise PipelineError("shader access to Buffer views (Buffer<T>, StructuredBuffer<T>) "
-                                "is not supported yet")
+            raise PipelineError("a Buffer view has no texels to sample; shaders read it through "
+                                "shader_view (Buffer<T>, StructuredBuffer<T>, ByteAddressBuffer)")
         if self._cache is not None and self._cache[0] == self.resource.version:
             return self._cache[1]
         tv = TextureView(self.texture_data(), name=self.resource.name or "texture")
@@ -1561,46 +1693,26 @@ class _TargetView(View):
         tex = self._texture()
         return tex.subresources[tex.subresource_index(self.mip_slice, self.first_array_slice + array_slice)]
 
-    def _init_target(self, api: str, resource: Resource, d: Any, kind: str, bind: BindFlag,
-                     msg_ids: tuple[int, int, int]) -> None:
-        res_id, desc_id, dim_id = msg_ids
-        prefix = "CREATERENDERTARGETVIEW" if kind == "RTV" else "CREATEDEPTHSTENCILVIEW"
-        word = "RenderTarget" if kind == "RTV" else "DepthStencil"
-        flag = "D3D11_BIND_RENDER_TARGET" if kind == "RTV" else "D3D11_BIND_DEPTH_STENCIL"
-        if not isinstance(resource, Texture):
-            raise _err(api, f"A {word}View of a {type(resource).__name__} is not supported.",
-                       res_id, f"{prefix}_INVALIDRESOURCE")
-        if not resource.bind_flags & bind:
-            raise _err(api, f"A {word}View cannot be created of a Resource that did not specify "
-                       f"the {flag} BindFlag.", res_id, f"{prefix}_INVALIDRESOURCE")
-        if d.format is Format.UNKNOWN and resource.info.is_typeless:
-            raise _err(api, f"The Format (0x0, UNKNOWN) is invalid for a view of the typeless "
-                       f"Resource {resource.format.label}.", msg_ids[1] + 1, f"{prefix}_INVALIDFORMAT")
+    def _init_target(self, rules: _ViewRules, resource: Resource, d: Any, dims: type[IntEnum]) -> None:
+        rules.resource(resource)
+        assert isinstance(resource, Texture)
         self.resource = resource
-        self.format = _view_format(api, resource, d.format, kind)
+        self.format = rules.texture_format(resource, d.format)
         if resource.dimension == "3d":
-            raise _err(api, f"{word}Views of Texture3D are not supported yet.", desc_id,
-                       f"{prefix}_INVALIDDESC")
-        self.mip_slice = _uint(d.mip_slice, "MipSlice")
-        if self.mip_slice >= resource.mip_levels:
-            raise _err(api, f"MipSlice ({self.mip_slice}) is invalid; the resource has "
-                       f"{resource.mip_levels} mip level(s).", dim_id, f"{prefix}_INVALIDDIMENSIONS")
-        n = d.array_size
+            raise rules.err("desc", f"{rules.word}Views of Texture3D are not supported yet.")
+        arrayed = resource.array_size > 1
+        base = "TEXTURE1D" if resource.dimension == "1d" else "TEXTURE2D"
         # A NULL desc (dimension UNKNOWN) views mip 0 of the whole resource: every array slice
         # (a Texture2DArray view of an array or cube texture).
         whole = d.view_dimension.name == "UNKNOWN"
-        if whole or d.view_dimension.name.endswith("ARRAY") or n != -1:
-            self.first_array_slice, self.array_size = _range(
-                api, d.first_array_slice, n, resource.array_size, "array slice", (dim_id, f"{prefix}_INVALIDDIMENSIONS"))
-        else:
-            self.first_array_slice, self.array_size = _range(
-                api, d.first_array_slice, 1, resource.array_size, "array slice", (dim_id, f"{prefix}_INVALIDDIMENSIONS"))
-        dims = RtvDimension if kind == "RTV" else DsvDimension
-        if not whole:
-            self.view_dimension = dims.parse(d.view_dimension)
-        else:
-            base = "TEXTURE1D" if resource.dimension == "1d" else "TEXTURE2D"
-            self.view_dimension = dims[base + ("ARRAY" if resource.array_size > 1 else "")]
+        self.view_dimension = rules.dimension(dims.parse(d.view_dimension), resource,
+                                              dims[base + ("ARRAY" if arrayed else "")])
+        self.mip_slice = rules.mip_slice(d.mip_slice, resource)
+        n = d.array_size
+        if not (whole or d.view_dimension.name.endswith("ARRAY") or n != -1):
+            n = 1
+        self.first_array_slice, self.array_size = rules.range(d.first_array_slice, n,
+                                                              resource.array_size)
 
 
 class RenderTargetView(_TargetView):
@@ -1610,8 +1722,7 @@ class RenderTargetView(_TargetView):
 
     def __init__(self, resource: Resource, desc: RenderTargetViewDesc | None = None):
         d = desc or RenderTargetViewDesc()
-        self._init_target("ID3D11Device::CreateRenderTargetView", resource, d, "RTV",
-                          BindFlag.RENDER_TARGET, (138, 135, 137))
+        self._init_target(_RTV_RULES, resource, d, RtvDimension)
         self.desc = replace(d, format=self.format, view_dimension=self.view_dimension,
                             mip_slice=self.mip_slice, first_array_slice=self.first_array_slice,
                             array_size=self.array_size)
@@ -1627,11 +1738,10 @@ class DepthStencilView(_TargetView):
 
     def __init__(self, resource: Resource, desc: DepthStencilViewDesc | None = None):
         d = desc or DepthStencilViewDesc()
-        self._init_target("ID3D11Device::CreateDepthStencilView", resource, d, "DSV",
-                          BindFlag.DEPTH_STENCIL, (146, 143, 145))
+        self._init_target(_DSV_RULES, resource, d, DsvDimension)
         self.flags = DsvFlag.parse(d.flags)
         if self.flags & DsvFlag.READ_ONLY_STENCIL and not format_info(self.format).has_stencil:
-            raise _err("ID3D11DeviceContext::CreateDepthStencilView",
+            raise _err("ID3D11Device::CreateDepthStencilView",
                        f"D3D11_DSV_READ_ONLY_STENCIL is invalid for {self.format.label}, which has "
                        "no stencil.", 2097153, "CREATEDEPTHSTENCILVIEW_INVALIDFLAGS")
         self.desc = replace(d, format=self.format, view_dimension=self.view_dimension,
@@ -1655,6 +1765,24 @@ class DepthStencilView(_TargetView):
         return f"<DepthStencilView {self.width}x{self.height} {self.format.dxgi_name}>"
 
 
+def dsv_hazard(dsv: DepthStencilView, srv: ShaderResourceView) -> bool:
+    """Would binding ``srv`` while ``dsv`` is the output merger's depth buffer read what the
+    DSV may write?  Only the subresources both views cover count, and only the planes the DSV
+    writes: a D3D11_DSV_READ_ONLY_DEPTH view leaves the depth plane (R24_UNORM_X8_TYPELESS,
+    R32_FLOAT_X8X24_TYPELESS, R16_UNORM, R32_FLOAT) free to read, READ_ONLY_STENCIL the stencil
+    plane (X24_TYPELESS_G8_UINT, X32_TYPELESS_G8X24_UINT) (17.13 read-only depth/stencil)."""
+    if dsv.resource is not srv.resource:
+        return False
+    if not srv.most_detailed_mip <= dsv.mip_slice < srv.most_detailed_mip + srv.mip_levels:
+        return False
+    lo, hi = dsv.first_array_slice, dsv.first_array_slice + dsv.array_size
+    if hi <= srv.first_array_slice or srv.first_array_slice + srv.array_size <= lo:
+        return False
+    if srv.format.name.startswith("X"):            # the stencil plane
+        return dsv.has_stencil and not dsv.flags & DsvFlag.READ_ONLY_STENCIL
+    return not dsv.flags & DsvFlag.READ_ONLY_DEPTH
+
+
 class UnorderedAccessView(View):
     """ID3D11UnorderedAccessView (5.3.9): a buffer (typed, raw, or structured with an optional
     hidden counter) or one mip of a texture's slices, for random reads, writes and atomics from
@@ -1668,109 +1796,57 @@ class UnorderedAccessView(View):
     kind = "UnorderedAccessView"
 
     def __init__(self, resource: Resource, desc: UnorderedAccessViewDesc | None = None):
-        api = "ID3D11Device::CreateUnorderedAccessView"
-        if not isinstance(resource, Resource):
-            raise PipelineError(f"{api}: pResource must be a Buffer or a texture, not {type(resource).__name__}")
-        if not resource.bind_flags & BindFlag.UNORDERED_ACCESS:
-            raise _err(api, "An UnorderedAccessView cannot be created of a Resource that did not "
-                       "specify the D3D11_BIND_UNORDERED_ACCESS BindFlag.", 2097341,
-                       "CREATEUNORDEREDACCESSVIEW_INVALIDRESOURCE")
+        _UAV_RULES.resource(resource)
         d = desc or UnorderedAccessViewDesc()
         self.resource = resource
         self.flags = BufferUavFlag.parse(d.flags)
         self.counter = 0
         self.mip_slice = 0
         self.first_array_slice, self.array_size = 0, 1
-        self.first_element = self.num_elements = self.element_stride = 0
-        self.structured = self.raw_view = False
         if isinstance(resource, Buffer):
-            self._init_buffer(api, resource, d, desc is None)
+            self._init_buffer(resource, d, desc is None)
         else:
             assert isinstance(resource, Texture)
-            self._init_texture(api, resource, d)
+            self._init_texture(resource, d)
 
-    def _init_buffer(self, api: str, buf: Buffer, d: UnorderedAccessViewDesc, null_desc: bool) -> None:
-        ids = (2097342, "CREATEUNORDEREDACCESSVIEW_INVALIDDESC")
+    def _init_buffer(self, buf: Buffer, d: UnorderedAccessViewDesc, null_desc: bool) -> None:
+        rules = _UAV_RULES
         if d.view_dimension not in (UavDimension.UNKNOWN, UavDimension.BUFFER):
-            raise _err(api, f"ViewDimension {d.view_dimension.name} is invalid for a Buffer "
-                       "(D3D11_UAV_DIMENSION_BUFFER).", *ids)
+            raise rules.err("desc", f"ViewDimension {d.view_dimension.name} is invalid for a Buffer "
+                            "(D3D11_UAV_DIMENSION_BUFFER).")
         fl = self.flags
-        structured = bool(buf.misc_flags & ResourceMiscFlag.BUFFER_STRUCTURED)
-        if null_desc and not structured:
-            raise _err(api, "A Buffer UnorderedAccessView needs a description (Format, "
-                       "FirstElement, NumElements, Flags) unless the Buffer is structured.", *ids)
+        if null_desc and not buf.misc_flags & ResourceMiscFlag.BUFFER_STRUCTURED:
+            rules.buffer_layout(buf, d.format, False, null_desc)      # the NULL-desc message
         if fl & BufferUavFlag.APPEND and fl & BufferUavFlag.COUNTER:
-            raise _err(api, "D3D11_BUFFER_UAV_FLAG_APPEND and D3D11_BUFFER_UAV_FLAG_COUNTER cannot "
-                       "be combined.", *ids)
-        if fl & BufferUavFlag.RAW:
-            if d.format is not Format.R32_TYPELESS or not buf.misc_flags & ResourceMiscFlag.BUFFER_ALLOW_RAW_VIEWS:
-                raise _err(api, "A raw UnorderedAccessView (D3D11_BUFFER_UAV_FLAG_RAW) needs Format "
-                           "DXGI_FORMAT_R32_TYPELESS and a Buffer created with "
-                           "D3D11_RESOURCE_MISC_BUFFER_ALLOW_RAW_VIEWS.", *ids)
-            if fl & (BufferUavFlag.APPEND | BufferUavFlag.COUNTER):
-                raise _err(api, "A raw view cannot have a hidden counter (APPEND/COUNTER flags "
-                           "are for structured Buffers).", *ids)
-            self.format, stride, self.raw_view = Format.R32_TYPELESS, 4, True
-        elif structured:
-            if d.format is not Format.UNKNOWN:
-                raise _err(api, "A view of a structured Buffer must use Format UNKNOWN.", 2097343,
-                           "CREATEUNORDEREDACCESSVIEW_INVALIDFORMAT")
-            self.format, stride, self.structured = Format.UNKNOWN, buf.desc.structure_byte_stride, True
-        else:
-            if fl & (BufferUavFlag.APPEND | BufferUavFlag.COUNTER):
-                raise _err(api, "D3D11_BUFFER_UAV_FLAG_APPEND/COUNTER need a structured Buffer "
-                           "(D3D11_RESOURCE_MISC_BUFFER_STRUCTURED).", *ids)
-            if d.format is Format.UNKNOWN or format_info(d.format).is_typeless:
-                raise _err(api, f"A typed Buffer view needs a fully typed Format, got "
-                           f"{d.format.label}.", 2097343, "CREATEUNORDEREDACCESSVIEW_INVALIDFORMAT")
-            try:
-                check_view_format(d.format, d.format, "UAV")
-            except ValueError as e:
-                raise PipelineError(str(e)) from None
-            self.format, stride = d.format, format_info(d.format).bytes_per_element
-        total = buf.byte_width // stride
-        n = d.num_elements or (total - d.first_element if null_desc else 0)
-        if n <= 0 or d.first_element + n > total:
-            raise _err(api, f"The element range [{d.first_element}, {d.first_element + n}) is invalid "
-                       f"for a Buffer of {total} elements of {stride} bytes.", 2097344,
-                       "CREATEUNORDEREDACCESSVIEW_INVALIDDIMENSIONS")
+            raise rules.err("desc", "D3D11_BUFFER_UAV_FLAG_APPEND and D3D11_BUFFER_UAV_FLAG_COUNTER "
+                            "cannot be combined.")
+        self.raw_view = bool(fl & BufferUavFlag.RAW)
+        self.format, stride, self.structured = rules.buffer_layout(
+            buf, d.format, self.raw_view, null_desc, bool(fl & (BufferUavFlag.APPEND | BufferUavFlag.COUNTER)))
+        first, n = rules.elements(buf, d.first_element, d.num_elements, stride, null_desc)
         self.view_dimension = UavDimension.BUFFER
-        self.first_element, self.num_elements, self.element_stride = int(d.first_element), int(n), stride
+        self.first_element, self.num_elements, self.element_stride = first, n, stride
         self.desc = replace(d, format=self.format, view_dimension=UavDimension.BUFFER, num_elements=n)
 
-    def _init_texture(self, api: str, tex: Texture, d: UnorderedAccessViewDesc) -> None:
+    def _init_texture(self, tex: Texture, d: UnorderedAccessViewDesc) -> None:
+        rules = _UAV_RULES
         if d.format is Format.UNKNOWN and tex.info.is_typeless:
-            raise _err(api, "The Format (0x0, UNKNOWN) is invalid for a view of a typeless "
-                       "Resource.", 2097343, "CREATEUNORDEREDACCESSVIEW_INVALIDFORMAT")
+            rules.texture_format(tex, d.format)                       # the typeless message
         if self.flags:
-            raise _err(api, "D3D11_BUFFER_UAV_FLAGs are for Buffer views.", 2097342,
-                       "CREATEUNORDEREDACCESSVIEW_INVALIDDESC")
-        self.format = _view_format(api, tex, d.format, "UAV")
-        dim = d.view_dimension
+            raise rules.err("desc", "D3D11_BUFFER_UAV_FLAGs are for Buffer views.")
+        self.format = rules.texture_format(tex, d.format)
         arrayed = tex.array_size > 1
-        if dim is UavDimension.UNKNOWN:          # NULL desc: mip 0 of the whole resource
-            dim = {"1d": UavDimension.TEXTURE1DARRAY if arrayed else UavDimension.TEXTURE1D,
+        default = {"1d": UavDimension.TEXTURE1DARRAY if arrayed else UavDimension.TEXTURE1D,
                    "2d": UavDimension.TEXTURE2DARRAY if arrayed else UavDimension.TEXTURE2D,
-                   "3d": UavDimension.TEXTURE3D}[tex.dimension]
-        allowed = {"1d": (UavDimension.TEXTURE1D, UavDimension.TEXTURE1DARRAY),
-                   "2d": (UavDimension.TEXTURE2D, UavDimension.TEXTURE2DARRAY),
-                   "3d": (UavDimension.TEXTURE3D,)}[tex.dimension]
-        if dim not in allowed:
-            raise _err(api, f"ViewDimension {dim.name} does not match the {type(tex).__name__}.",
-                       2097342, "CREATEUNORDEREDACCESSVIEW_INVALIDDESC")
-        self.view_dimension = dim
-        ids = (2097344, "CREATEUNORDEREDACCESSVIEW_INVALIDDIMENSIONS")
-        self.mip_slice = _uint(d.mip_slice, "MipSlice")
-        if self.mip_slice >= tex.mip_levels:
-            raise _err(api, f"MipSlice ({self.mip_slice}) is invalid; the resource has "
-                       f"{tex.mip_levels} mip level(s).", *ids)
+                   "3d": UavDimension.TEXTURE3D}[tex.dimension]   # NULL desc: mip 0, everything
+        dim = self.view_dimension = rules.dimension(d.view_dimension, tex, default)
+        self.mip_slice = rules.mip_slice(d.mip_slice, tex)
         if dim is UavDimension.TEXTURE3D:        # FirstWSlice / WSize
-            depth = tex.mip_size(self.mip_slice)[2]
-            self.first_array_slice, self.array_size = _range(api, d.first_array_slice, d.array_size,
-                                                             depth, "w slice", ids)
+            self.first_array_slice, self.array_size = rules.range(
+                d.first_array_slice, d.array_size, tex.mip_size(self.mip_slice)[2], "w slice")
         elif dim.name.endswith("ARRAY"):
-            self.first_array_slice, self.array_size = _range(api, d.first_array_slice, d.array_size,
-                                                             tex.array_size, "array slice", ids)
+            self.first_array_slice, self.array_size = rules.range(d.first_array_slice, d.array_size,
+                                                                  tex.array_size)
         else:
             self.first_array_slice, self.array_size = 0, 1
         self.desc = replace(d, format=self.format, view_dimension=dim, mip_slice=self.mip_slice,
@@ -1784,12 +1860,6 @@ class UnorderedAccessView(View):
         if self.view_dimension is UavDimension.TEXTURE3D:
             return self.mip_slice, 0
         return self.mip_slice, self.first_array_slice
-
-    def buffer_bytes(self) -> np.ndarray:
-        """The viewed bytes of a Buffer view (a writable view of the buffer's memory)."""
-        assert isinstance(self.resource, Buffer)
-        lo = self.first_element * self.element_stride
-        return self.resource.data[lo:lo + self.num_elements * self.element_stride]
 
     def texture_slices(self) -> list[np.ndarray]:
         """The viewed subresources' bytes ``(H, W, bpe)`` / ``(W, bpe)`` / ``(D, H, W, bpe)``."""
@@ -1819,13 +1889,15 @@ _UAV_DIMENSION_OF = {
     "RWTexture2D": (UavDimension.TEXTURE2D, 2), "RWTexture2DArray": (UavDimension.TEXTURE2DARRAY, 3),
     "RWTexture3D": (UavDimension.TEXTURE3D, 3), "RWBuffer": (UavDimension.BUFFER, 1),
 }
-_STRUCTURED_KINDS = ("RWStructuredBuffer", "AppendStructuredBuffer", "ConsumeStructuredBuffer")
+_STRUCTURED_KINDS = ("StructuredBuffer", "RWStructuredBuffer", "AppendStructuredBuffer",
+                     "ConsumeStructuredBuffer")
+_RAW_KINDS = ("ByteAddressBuffer", "RWByteAddressBuffer")
 _SHADER_DTYPES = {"f": np.float32, "d": np.float64, "i": np.int32, "u": np.uint32, "b": np.uint32}
 _CHANNEL_KIND = {"f": Kind.FLOAT, "u": Kind.UINT, "i": Kind.SINT}
 
 
-class UavBindingError(PipelineError):
-    """A UAV that does not fit the shader variable it is bound to (the draw-time check)."""
+class ViewBindingError(PipelineError):
+    """A view that does not fit the shader variable it is bound to (the draw-time check)."""
 
 
 def _elem_info(t: Any) -> tuple[str, tuple[int, ...]]:
@@ -1842,84 +1914,121 @@ def _elem_info(t: Any) -> tuple[str, tuple[int, ...]]:
     if isinstance(t, T.ArrayType) and t.size:
         dt, sh = _elem_info(t.element)
         return dt, (t.size,) + sh
-    raise UavBindingError(f"{t} cannot be the element of an unordered access view here")
+    raise ViewBindingError(f"{t} cannot be the element of an unordered access view here")
+
+
+def _view_mismatch(view: View, kind: str, want: str, name: str) -> ViewBindingError:
+    """The draw-time error for a buffer view that is not what the shader declares."""
+    got = ("a structured BUFFER" if view.structured else "a raw BUFFER" if view.raw_view
+           else view.view_dimension.name)
+    if isinstance(view, UnorderedAccessView):
+        return ViewBindingError(
+            f"The Unordered Access View dimension declared in the shader code ({kind}, "
+            f"{want}) does not match the view bound for {name} ({got}). "
+            "[ EXECUTION ERROR: DEVICE_UNORDEREDACCESSVIEW_DIMENSION_MISMATCH ]")
+    return ViewBindingError(
+        f"The Shader Resource View declared in the shader code for {name} ({kind}, {want}) does "
+        f"not match the view bound ({got}). [ EXECUTION ERROR: "
+        "DEVICE_SHADERRESOURCEVIEW_BUFFER_TYPE_MISMATCH ]")
+
+
+def _buffer_shader_view(view: View, t: Any, name: str, *, writable: bool) -> tuple[Any, Any]:
+    """Runtime objects for buffer views: ``[RW]StructuredBuffer`` / ``Append`` / ``Consume``
+    (structured views, stride = the element's structured layout, nested structs included),
+    ``[RW]ByteAddressBuffer`` (raw views) and ``Buffer<T>`` (typed SRVs, decoded like texels:
+    4 components, missing ones 0, 0, 0, 1).  The structured and raw objects alias the bytes."""
+    from ..lang.layout import LayoutError
+    from ..runtime.buffers import ByteAddressBufferView
+    from ..runtime.structured import element_dtype, records
+    from ..runtime.uav import RWStructuredBufferView, RWTextureView
+
+    kind = t.kind.value
+    res = view.resource
+    finish = res.touch if writable else (lambda: None)
+    if not isinstance(res, Buffer) or view.view_dimension.name not in ("BUFFER", "BUFFEREX"):
+        raise _view_mismatch(view, kind, "BUFFER", name)
+    if kind in _RAW_KINDS:
+        if not view.raw_view:
+            raise _view_mismatch(view, kind, "a raw BUFFER", name)
+        return ByteAddressBufferView(view.buffer_bytes(), writable=writable, name=name), finish
+    if kind in _STRUCTURED_KINDS:
+        if not view.structured:
+            raise _view_mismatch(view, kind, "a structured BUFFER", name)
+        elem = t.element
+        try:
+            dtype = element_dtype(elem)
+        except LayoutError as e:
+            raise ViewBindingError(f"{name}: {e.message}") from None
+        if dtype.itemsize != view.element_stride:
+            which = "UNORDEREDACCESSVIEW" if writable else "SHADERRESOURCEVIEW"
+            raise ViewBindingError(
+                f"The shader expects a structure stride of {dtype.itemsize} bytes for {name} "
+                f"(sizeof({elem})), but the view's Buffer has StructureByteStride "
+                f"{view.element_stride}. [ EXECUTION ERROR: "
+                f"DEVICE_{which}_STRUCTURE_STRIDE_MISMATCH ]")
+        flags = getattr(view, "flags", 0)
+        if kind in ("AppendStructuredBuffer", "ConsumeStructuredBuffer") and not flags & BufferUavFlag.APPEND:
+            raise ViewBindingError(f"{name} is an {kind}: its view must be created with "
+                                  "D3D11_BUFFER_UAV_FLAG_APPEND.")
+        data = records(view.buffer_bytes(), dtype)
+        counter = getattr(view, "counter", 0)
+        sview = RWStructuredBufferView(data, counter=counter, name=name, element=elem,
+                                       writable=writable)
+        if not writable:
+            return sview, finish
+
+        def finish_structured() -> None:
+            view.counter = sview.counter  # type: ignore[attr-defined]
+            res.touch()
+
+        return sview, finish_structured
+    # Buffer<T>: a typed SRV, read like a 1D texture's texels
+    if view.structured or view.raw_view:
+        raise _view_mismatch(view, kind, "a typed BUFFER", name)
+    dt, shape = _elem_info(t.element if t.element is not None
+                           else _float4())
+    info = _check_return_type(view, kind, t.element, dt, name)
+    texels = decode(view.format, view.buffer_bytes().reshape(view.num_elements, info.bytes_per_element))
+    return RWTextureView(texels.astype(_SHADER_DTYPES[dt]), dims=1, name=name), finish
+
+
+def _check_return_type(view: View, kind: str, elem: Any, dt: str, name: str) -> FormatInfo:
+    """The view's format must return the component type the shader declares."""
+    info = format_info(view.format)
+    wanted = {"f": "float", "u": "uint", "i": "int"}.get(dt)
+    if info.shader_type != wanted:
+        which = "UNORDEREDACCESSVIEW" if isinstance(view, UnorderedAccessView) else "SHADERRESOURCEVIEW"
+        raise ViewBindingError(
+            f"{name} is declared {kind}<{elem}> ({wanted} components), but the view's format "
+            f"{view.format.label} returns {info.shader_type} values. [ EXECUTION ERROR: "
+            f"DEVICE_{which}_RETURN_TYPE_MISMATCH ]")
+    return info
+
+
+def _float4() -> Any:
+    from ..lang import types as T
+    return T.VectorType(T.ScalarKind.FLOAT, 4)
 
 
 def _uav_shader_view(uav: UnorderedAccessView, t: Any, name: str) -> tuple[Any, Any]:
     from ..lang import types as T
-    from ..lang.layout import LayoutError, structured_layout
-    from ..runtime.uav import RWStructuredBufferView, RWTextureView, as_structured
+    from ..runtime.uav import RWTextureView
 
     kind = t.kind.value
-    dim = uav.view_dimension
-    if kind in _STRUCTURED_KINDS:
-        want = UavDimension.BUFFER
-    elif kind in _UAV_DIMENSION_OF:
-        want = _UAV_DIMENSION_OF[kind][0]
-    else:
-        raise UavBindingError(f"{name} is a {kind}; shader access to it is not supported yet")
-    structured_ok = kind not in _STRUCTURED_KINDS or uav.structured
-    typed_ok = kind in _STRUCTURED_KINDS or not (uav.structured or uav.raw_view)
-    if dim is not want or not structured_ok or not typed_ok:
-        got = ("a structured BUFFER" if uav.structured else "a raw BUFFER" if uav.raw_view
-               else dim.name)
-        raise UavBindingError(
-            f"The Unordered Access View dimension declared in the shader code ({kind}, "
-            f"{want.name}) does not match the view bound for {name} ({got}). "
-            "[ EXECUTION ERROR: DEVICE_UNORDEREDACCESSVIEW_DIMENSION_MISMATCH ]")
+    if kind in _STRUCTURED_KINDS or kind in _RAW_KINDS:
+        return _buffer_shader_view(uav, t, name, writable=True)
+    if kind not in _UAV_DIMENSION_OF:
+        raise ViewBindingError(f"{name} is a {kind}; shader access to it is not supported yet")
+    want = _UAV_DIMENSION_OF[kind][0]
+    if uav.view_dimension is not want or uav.structured or uav.raw_view:
+        raise _view_mismatch(uav, kind, want.name, name)
     res = uav.resource
-    if kind in _STRUCTURED_KINDS:
-        elem = t.element
-        try:
-            lay = structured_layout(elem)
-        except LayoutError as e:
-            raise UavBindingError(f"{name}: {e.message}") from None
-        if lay.stride != uav.element_stride:
-            raise UavBindingError(
-                f"The shader expects a structure stride of {lay.stride} bytes for {name} "
-                f"(sizeof({elem})), but the view's Buffer has StructureByteStride "
-                f"{uav.element_stride}. [ EXECUTION ERROR: "
-                "DEVICE_UNORDEREDACCESSVIEW_STRUCTURE_STRIDE_MISMATCH ]")
-        if kind != "RWStructuredBuffer" and not uav.flags & BufferUavFlag.APPEND:
-            raise UavBindingError(f"{name} is an {kind}: its view must be created with "
-                                  "D3D11_BUFFER_UAV_FLAG_APPEND.")
-        raw = uav.buffer_bytes()
-        if isinstance(elem, T.StructType):
-            fields_ = []
-            for m in lay.members:
-                if isinstance(m.type, T.StructType) or (isinstance(m.type, T.ArrayType)
-                                                       and isinstance(m.type.element, T.StructType)):
-                    raise UavBindingError(f"{name}: member '{m.name}' is a struct; nested structs in "
-                                          "structured UAVs are not supported yet")
-                if isinstance(m.type, T.MatrixType) and not m.row_major:
-                    raise UavBindingError(f"{name}: member '{m.name}' is a column_major matrix; "
-                                          "declare it row_major (not supported yet)")
-                dt, shape = _elem_info(m.type)
-                fields_.append((m.name, np.dtype(_SHADER_DTYPES[dt]), shape, m.offset))
-            data = as_structured(raw, fields_, lay.stride)
-        else:
-            dt, shape = _elem_info(elem)
-            data = raw.view(_SHADER_DTYPES[dt]).reshape((uav.num_elements,) + shape)
-        view = RWStructuredBufferView(data, counter=uav.counter, name=name)
-
-        def finish_structured() -> None:
-            uav.counter = view.counter
-            res.touch()
-
-        return view, finish_structured
-
     elem = t.element if t.element is not None else T.VectorType(T.ScalarKind.FLOAT, 4)
     dt, shape = _elem_info(elem)
     if len(shape) > 1:
-        raise UavBindingError(f"{name}: a typed UAV element must be a scalar or a vector, not {elem}")
+        raise ViewBindingError(f"{name}: a typed UAV element must be a scalar or a vector, not {elem}")
     k = shape[0] if shape else 1
-    info = format_info(uav.format)
-    wanted = {"f": "float", "u": "uint", "i": "int"}.get(dt)
-    if info.shader_type != wanted:
-        raise UavBindingError(
-            f"{name} is declared {kind}<{elem}> ({wanted} components), but the view's format "
-            f"{uav.format.label} returns {info.shader_type} values. [ EXECUTION ERROR: "
-            "DEVICE_UNORDEREDACCESSVIEW_RETURN_TYPE_MISMATCH ]")
+    info = _check_return_type(uav, kind, elem, dt, name)
     dtype = np.dtype(_SHADER_DTYPES[dt])
     chans = [c for c in info.channels if c.component is not None]
     alias = (len(chans) == k and info.bytes_per_element == 4 * k
