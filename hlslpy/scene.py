@@ -19,7 +19,7 @@ import json
 import math
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any, NoReturn
@@ -27,7 +27,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from .pipeline.clip import Viewport
-from .pipeline.formats import Format, decode, encode, format_info
+from .pipeline.formats import Format, decode, encode, encode_depth_stencil, format_info
 from .pipeline.ia import PrimitiveTopology, element_alignment
 from .pipeline.states import (
     Blend,
@@ -37,6 +37,7 @@ from .pipeline.states import (
     ComparisonFunc,
     CullMode,
     DepthStencilDesc,
+    DepthStencilOpDesc,
     DepthWriteMask,
     FillMode,
     Filter,
@@ -45,15 +46,17 @@ from .pipeline.states import (
     RasterizerDesc,
     RenderTargetBlendDesc,
     SamplerDesc,
+    StencilOp,
     TextureAddressMode,
 )
 
 __all__ = [
     "SceneError", "Scene", "DrawSpec", "RenderTargetSpec", "DepthBufferSpec", "ShaderSpec",
     "InputElement", "VertexBufferSpec", "IndexBufferSpec", "CBufferSpec", "TextureSpec",
-    "TextureLevel", "SamplerSpec", "load", "loads", "parse",
+    "TextureLevel", "SamplerSpec", "ResourceSpec", "ViewSpec", "UavSpec", "DispatchSpec",
+    "load", "loads", "parse",
     "generate_pattern", "CBUFFER_BYTES", "RENDER_TARGET_FORMATS", "DEPTH_FORMATS",
-    "TEXTURE_FORMATS", "VERTEX_FORMATS",
+    "TEXTURE_FORMATS", "VERTEX_FORMATS", "RESOURCE_FORMATS",
 ]
 
 CBUFFER_BYTES = 65536
@@ -178,10 +181,12 @@ class RenderTargetSpec:
 
 @dataclass(frozen=True)
 class DepthBufferSpec:
-    """The depth buffer (Texture2D + DSV), cleared to ``clear`` before the first draw."""
+    """The depth buffer (Texture2D + DSV), cleared to ``clear`` (and its stencil to
+    ``clear_stencil``) before the first draw."""
 
     format: Format
     clear: float
+    clear_stencil: int = 0
 
 
 @dataclass(frozen=True)
@@ -302,6 +307,12 @@ class DrawSpec:
     state descriptors (CreateRasterizerState & co.); ``scissor`` is RSSetScissorRects' D3D11_RECT
     (left, top, right, bottom) when ``rasterizer.scissor_enable``; ``blend_factor`` is
     OMSetBlendState's (the sample mask is always 0xFFFFFFFF).
+
+    ``render_target_views`` None means the frame's render targets (and then ``frame_depth``
+    says whether the frame's depth buffer is bound); otherwise the draw renders into views of
+    scene resources, ``depth_view`` its depth-stencil view.  ``resource_views`` are SRVs of
+    scene resources by t# register, ``uavs`` the output merger's UAVs by u# register;
+    ``stencil_ref`` is OMSetDepthStencilState's StencilRef.
     """
 
     vs: ShaderSpec
@@ -329,6 +340,12 @@ class DrawSpec:
     blend: BlendDesc
     blend_factor: tuple[float, float, float, float]
     viewport: Viewport
+    render_target_views: tuple[ViewSpec, ...] | None = None
+    depth_view: ViewSpec | None = None
+    frame_depth: bool = False
+    resource_views: Mapping[int, ViewSpec] = field(default_factory=lambda: MappingProxyType({}))
+    uavs: Mapping[int, UavSpec] = field(default_factory=lambda: MappingProxyType({}))
+    stencil_ref: int = 0
 
     @property
     def indexed(self) -> bool:
@@ -342,7 +359,9 @@ class DrawSpec:
 
 @dataclass(frozen=True)
 class Scene:
-    """A whole frame: targets cleared once, then every draw in order into the same targets."""
+    """A whole frame: targets cleared once, resources created with their initial contents, then
+    every step in order: ``draws`` holds DrawSpec and DispatchSpec entries.  ``outputs`` names
+    the resources read back after the frame (the render targets always are)."""
 
     render_targets: tuple[RenderTargetSpec, ...]
     depth_buffer: DepthBufferSpec | None
@@ -350,6 +369,8 @@ class Scene:
     base_dir: Path
     file: Path | None = None
     description: str = ""
+    resources: Mapping[str, ResourceSpec] = field(default_factory=lambda: MappingProxyType({}))
+    outputs: tuple[str, ...] = ()
 
     @property
     def render_target(self) -> RenderTargetSpec:
@@ -480,12 +501,14 @@ def _slot(key: str, path: str, letter: str, count: int) -> int:
 # --------------------------------------------------------------------------------------------
 # keys
 
-_SCENE_KEYS = ("render_target", "clear_color", "depth_buffer", "draws", "description")
+_SCENE_KEYS = ("render_target", "clear_color", "depth_buffer", "draws", "description",
+               "resources", "outputs")
 _DRAW_KEYS = ("shaders", "defines", "nan_clamp", "input_layout", "vertices", "indices",
               "index_format", "topology", "vertex_count", "index_count", "instance_count",
               "start_vertex", "start_index", "base_vertex", "start_instance", "cbuffers",
-              "textures", "samplers", "rasterizer", "depth_stencil", "blend", "viewport")
-_MERGED_KEYS = ("shaders", "defines", "cbuffers", "textures", "samplers")
+              "textures", "samplers", "rasterizer", "depth_stencil", "blend", "viewport",
+              "render_targets", "depth_stencil_view", "uavs", "stencil_ref")
+_MERGED_KEYS = ("shaders", "defines", "cbuffers", "textures", "samplers", "uavs")
 _STAGES = ("vs", "ps", "gs")
 
 
@@ -580,20 +603,26 @@ def _depth_buffer(v: Any, path: str) -> DepthBufferSpec | None:
         return None
     if v is True:
         return DepthBufferSpec(Format.D32_FLOAT, 1.0)
-    d = _obj(v, path, ("format", "clear"),
+    d = _obj(v, path, ("format", "clear", "clear_stencil"),
              "true, false or an object like {\"format\": \"D32_FLOAT\", \"clear\": 1.0}")
     fmt = (_format(d["format"], _key(path, "format"), DEPTH_FORMATS, "depth")
            if "format" in d else Format.D32_FLOAT)
     clear = _num(d.get("clear", 1.0), _key(path, "clear"))
     if not 0.0 <= clear <= 1.0:
         _fail(_key(path, "clear"), f"{clear} is outside the depth range 0..1")
-    return DepthBufferSpec(fmt, clear)
+    stencil = 0
+    if "clear_stencil" in d:
+        if fmt is not Format.D24_UNORM_S8_UINT:
+            _fail(_key(path, "clear_stencil"), f"{fmt.dxgi_name} has no stencil; use "
+                                               "\"format\": \"D24_UNORM_S8_UINT\"")
+        stencil = _int(d["clear_stencil"], _key(path, "clear_stencil"), 0, 0xFF)
+    return DepthBufferSpec(fmt, clear, stencil)
 
 
 # --------------------------------------------------------------------------------------------
 # shaders and defines
 
-_PROFILE_RE = re.compile(r"(vs|ps|gs)_(4_0|4_1|5_0)")
+_PROFILE_RE = re.compile(r"(vs|ps|gs|cs)_(4_0|4_1|5_0)")
 _IDENT_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
@@ -1082,14 +1111,21 @@ def _texture(slot: int, v: Any, path: str, base_dir: Path) -> TextureSpec:
                                         for lv in levels), source)
 
 
-def _textures(g: _Given | None, base_dir: Path) -> Mapping[int, TextureSpec]:
+def _textures(g: _Given | None, base_dir: Path, resources: Mapping[str, ResourceSpec]
+              ) -> tuple[Mapping[int, TextureSpec], Mapping[int, ViewSpec]]:
+    """t# -> textures the scene uploads, and t# -> SRVs of named resources
+    ({"resource": name, ...})."""
     if g is None:
-        return MappingProxyType({})
-    out = {}
+        return MappingProxyType({}), MappingProxyType({})
+    out, views = {}, {}
     for name, v, p in _items(g):
         slot = _slot(name, p, "t", _TEXTURE_SLOTS)
-        out[slot] = _texture(slot, v, p, base_dir)
-    return MappingProxyType(dict(sorted(out.items())))
+        if isinstance(v, dict) and "resource" in v:
+            views[slot] = _view(v, p, "shader_resource", resources)[0]
+        else:
+            out[slot] = _texture(slot, v, p, base_dir)
+    return (MappingProxyType(dict(sorted(out.items()))),
+            MappingProxyType(dict(sorted(views.items()))))
 
 
 # --------------------------------------------------------------------------------------------
@@ -1225,25 +1261,58 @@ def _rasterizer(g: _Given | None) -> tuple[RasterizerDesc, tuple[int, int, int, 
     return RasterizerDesc(**kw), rect
 
 
-def _depth_stencil(g: _Given | None, has_depth: bool) -> DepthStencilDesc:
+_STENCIL_FACE_KEYS = ("stencil_fail_op", "stencil_depth_fail_op", "stencil_pass_op",
+                      "stencil_func")
+_DEPTH_STENCIL_KEYS = ("depth_enable", "depth_write", "depth_func", "stencil_enable",
+                       "stencil_read_mask", "stencil_write_mask", "front_face", "back_face")
+
+
+def _stencil_face(v: Any, path: str) -> DepthStencilOpDesc:
+    """D3D11_DEPTH_STENCILOP_DESC; keys not given keep CD3D11's KEEP/KEEP/KEEP/ALWAYS."""
+    d = _obj(v, path, _STENCIL_FACE_KEYS,
+             "an object like {\"stencil_pass_op\": \"REPLACE\", \"stencil_func\": \"ALWAYS\"}")
+    kw: dict[str, Any] = {k: _enum(StencilOp, d[k], _key(path, k), "D3D11_STENCIL_OP_")
+                          for k in _STENCIL_FACE_KEYS[:3] if k in d}
+    if "stencil_func" in d:
+        kw["stencil_func"] = _enum(ComparisonFunc, d["stencil_func"], _key(path, "stencil_func"),
+                                   "D3D11_COMPARISON_")
+    return DepthStencilOpDesc(**kw)
+
+
+def _depth_stencil(g: _Given | None, depth_format: Format | None) -> DepthStencilDesc:
+    """D3D11_DEPTH_STENCIL_DESC; ``depth_format`` is the bound depth-stencil view's (None: no
+    view, so the depth test is off by default and cannot be turned on)."""
+    has_depth = depth_format is not None
     if g is None:
         return DepthStencilDesc(depth_enable=has_depth)
     path = g.path
-    d = _obj(g.value, path, ("depth_enable", "depth_write", "depth_func"))
+    d = _obj(g.value, path, _DEPTH_STENCIL_KEYS)
     enable = has_depth
     if "depth_enable" in d:
         enable = _bool(d["depth_enable"], _key(path, "depth_enable"))
         if enable and not has_depth:
             _fail(_key(path, "depth_enable"), "the depth test needs a depth buffer; add "
-                                              "\"depth_buffer\": true at the top level")
+                                              "\"depth_buffer\": true at the top level (or a "
+                                              "\"depth_stencil_view\" to the draw)")
     write = _bool(d.get("depth_write", True), _key(path, "depth_write"))
     func = ComparisonFunc.LESS
     if "depth_func" in d:
         func = _enum(ComparisonFunc, d["depth_func"], _key(path, "depth_func"),
                      "D3D11_COMPARISON_")
+    stencil = False
+    if "stencil_enable" in d:
+        stencil = _bool(d["stencil_enable"], _key(path, "stencil_enable"))
+        if stencil and depth_format is not Format.D24_UNORM_S8_UINT:
+            have = "no depth buffer" if depth_format is None else depth_format.dxgi_name
+            _fail(_key(path, "stencil_enable"), f"the stencil test needs a depth buffer with "
+                                                f"stencil bits (D24_UNORM_S8_UINT), this draw "
+                                                f"has {have}")
+    masks = {k: _int(d[k], _key(path, k), 0, 0xFF)
+             for k in ("stencil_read_mask", "stencil_write_mask") if k in d}
+    faces = {k: _stencil_face(d[k], _key(path, k)) for k in ("front_face", "back_face") if k in d}
     return DepthStencilDesc(depth_enable=enable,
                             depth_write_mask=DepthWriteMask.ALL if write else DepthWriteMask.ZERO,
-                            depth_func=func)
+                            depth_func=func, stencil_enable=stencil, **masks, **faces)
 
 
 _PRESETS = {
@@ -1330,13 +1399,14 @@ def _blend(g: _Given | None, targets: int) -> tuple[BlendDesc, tuple[float, floa
             factor or default_factor)
 
 
-def _viewport(g: _Given | None, rt: RenderTargetSpec) -> Viewport:
+def _viewport(g: _Given | None, size: tuple[int, int]) -> Viewport:
+    """D3D11_VIEWPORT; ``size`` is the bound targets' (width, height), the default extent."""
     if g is None:
-        return Viewport(0.0, 0.0, float(rt.width), float(rt.height), 0.0, 1.0)
+        return Viewport(0.0, 0.0, float(size[0]), float(size[1]), 0.0, 1.0)
     path = g.path
     d = _obj(g.value, path, ("x", "y", "width", "height", "min_depth", "max_depth"))
     vals = {k: _num(d[k], _key(path, k)) for k in d}
-    vp = dict(x=0.0, y=0.0, width=float(rt.width), height=float(rt.height), min_depth=0.0,
+    vp = dict(x=0.0, y=0.0, width=float(size[0]), height=float(size[1]), min_depth=0.0,
               max_depth=1.0) | vals
     for k in ("width", "height"):
         if vp[k] < 0:
@@ -1355,6 +1425,351 @@ def _viewport(g: _Given | None, rt: RenderTargetSpec) -> Viewport:
 
 
 # --------------------------------------------------------------------------------------------
+# named resources (texture arrays, cubes, depth textures, structured buffers) and their views
+
+RESOURCE_FORMATS = RENDER_TARGET_FORMATS + (
+    Format.R32_FLOAT, Format.R16_UNORM, Format.R32_UINT, Format.R32G32B32A32_UINT) + DEPTH_FORMATS
+_DEPTH_TYPELESS = {Format.D32_FLOAT: (Format.R32_TYPELESS, Format.R32_FLOAT),
+                   Format.D16_UNORM: (Format.R16_TYPELESS, Format.R16_UNORM),
+                   Format.D24_UNORM_S8_UINT: (Format.R24G8_TYPELESS, Format.R24_UNORM_X8_TYPELESS)}
+"""A depth texture that is also read by shaders is created typeless (D3D11 cannot make an SRV of
+a D* format): the typeless family and the SRV format of each depth format."""
+_RESOURCE_KEYS = {
+    "texture2d": ("type", "width", "height", "array_size", "cube", "format", "clear",
+                  "clear_stencil"),
+    "structured_buffer": ("type", "stride", "count", "counter", "clear"),
+}
+_MAX_ARRAY = 2048                  # D3D11_REQ_TEXTURE2D_ARRAY_AXIS_DIMENSION
+_UAV_SLOTS = 8                     # D3D11_PS_CS_UAV_REGISTER_COUNT
+
+
+@dataclass(frozen=True)
+class ResourceSpec:
+    """A resource the steps of a scene share by name: a Texture2D (colour or depth, array
+    slices, TEXTURECUBE) or a structured buffer (``stride`` bytes x ``count``, optionally with a
+    hidden counter).  ``clear`` is the initial contents: a texel value as a shader reads it
+    (depth formats: (depth, stencil)), for buffers the 32-bit word every word starts as.
+    ``bind`` is the union of the ways the scene binds it ("render_target", "depth_stencil",
+    "shader_resource", "unordered_access"): its D3D11 BindFlags."""
+
+    name: str
+    kind: str
+    format: Format | None
+    width: int
+    height: int
+    array_size: int
+    cube: bool
+    stride: int
+    count: int
+    counter: bool
+    clear: tuple[float, ...]
+    bind: frozenset[str] = frozenset()
+
+    @property
+    def is_depth(self) -> bool:
+        return self.format in DEPTH_FORMATS
+
+    @property
+    def texture_format(self) -> Format | None:
+        """The format the Texture2D is created with (typeless for a sampled depth texture)."""
+        if self.is_depth and "shader_resource" in self.bind:
+            return _DEPTH_TYPELESS[self.format][0]
+        return self.format
+
+    def view_format(self, use: str) -> Format | None:
+        """The view format of a ``use`` ("shader_resource", "depth_stencil", ...) view."""
+        if self.is_depth and use == "shader_resource":
+            return _DEPTH_TYPELESS[self.format][1]
+        return self.format
+
+    def initial_slice(self) -> bytes:
+        """One array slice (or the whole buffer) filled with ``clear``."""
+        if self.kind == "structured_buffer":
+            return np.full(self.stride * self.count // 4, int(self.clear[0]), "<u4").tobytes()
+        if self.is_depth:
+            texel = encode_depth_stencil(self.format, np.float32(self.clear[0]), int(self.clear[1]))
+        else:
+            texel = encode(self.format, np.asarray([self.clear]))
+        return np.tile(np.asarray(texel, np.uint8).reshape(1, -1),
+                       (self.width * self.height, 1)).tobytes()
+
+
+@dataclass(frozen=True)
+class ViewSpec:
+    """A view of a scene resource: mip 0, array slices ``first_slice`` .. ``first_slice +
+    array_size - 1`` (buffers: every element).  ``dimension`` is the D3D11 view dimension:
+    TEXTURE2D, TEXTURE2DARRAY, TEXTURECUBE or BUFFER."""
+
+    resource: str
+    dimension: str
+    first_slice: int
+    array_size: int
+
+
+@dataclass(frozen=True)
+class UavSpec:
+    """A UAV bound to register ``u{slot}``; ``initial_count`` is pUAVInitialCounts' entry
+    (-1 keeps the hidden counter; a counter's first binding in the frame defaults to 0)."""
+
+    slot: int
+    view: ViewSpec
+    initial_count: int
+
+
+def _resources(v: Any, path: str) -> dict[str, ResourceSpec]:
+    if v is None:
+        return {}
+    d = _obj(v, path, tuple(v) if isinstance(v, dict) else (),
+             "an object of named resources like {\"shadow\": {\"type\": \"texture2d\", ...}}")
+    out = {}
+    for name, spec in d.items():
+        p = _key(path, name)
+        if not _IDENT_RE.fullmatch(name):
+            _fail(p, f"{name!r} is not a resource name (letters, digits, _)")
+        out[name] = _resource(name, spec, p)
+    return out
+
+
+def _resource(name: str, v: Any, path: str) -> ResourceSpec:
+    if not isinstance(v, dict) or "type" not in v:
+        _fail(path, "expected an object with \"type\": \"texture2d\" or \"structured_buffer\"")
+    kind = v["type"]
+    if kind not in _RESOURCE_KEYS:
+        _fail(_key(path, "type"), f"unknown resource type {_describe(kind)}; use texture2d or "
+                                  f"structured_buffer{_suggest(str(kind), list(_RESOURCE_KEYS))}")
+    d = _obj(v, path, _RESOURCE_KEYS[kind])
+    if kind == "structured_buffer":
+        stride = _int(d.get("stride", 4), _key(path, "stride"), 4, 2048)
+        if stride % 4:
+            _fail(_key(path, "stride"), f"{stride} is not a multiple of 4; a structured "
+                                        "buffer's StructureByteStride is")
+        count = _int(d.get("count", 1), _key(path, "count"), 1, (1 << 27) // stride)
+        counter = _bool(d.get("counter", False), _key(path, "counter"))
+        word = _int(d.get("clear", 0), _key(path, "clear"), 0, _U32)
+        return ResourceSpec(name, kind, None, 0, 0, 1, False, stride, count, counter, (word,))
+    w = _int(d.get("width", 256), _key(path, "width"), 1, _MAX_TEXTURE_SIZE)
+    h = _int(d.get("height", 256), _key(path, "height"), 1, _MAX_TEXTURE_SIZE)
+    cube = _bool(d.get("cube", False), _key(path, "cube"))
+    slices = _int(d.get("array_size", 6 if cube else 1), _key(path, "array_size"), 1, _MAX_ARRAY)
+    if cube and (slices % 6 or w != h):
+        _fail(_key(path, "cube"), f"a TEXTURECUBE is square with a multiple of 6 slices; this "
+                                  f"one is {w}x{h} with {slices}")
+    fmt = (_format(d["format"], _key(path, "format"), RESOURCE_FORMATS, "resource")
+           if "format" in d else Format.R8G8B8A8_UNORM)
+    if fmt in DEPTH_FORMATS:
+        depth = _num(d.get("clear", 1.0), _key(path, "clear"))
+        if not 0.0 <= depth <= 1.0:
+            _fail(_key(path, "clear"), f"{depth} is outside the depth range 0..1")
+        stencil = _int(d.get("clear_stencil", 0), _key(path, "clear_stencil"), 0, 0xFF)
+        clear: tuple[float, ...] = (depth, stencil)
+    else:
+        if "clear_stencil" in d:
+            _fail(_key(path, "clear_stencil"), f"{fmt.dxgi_name} has no stencil")
+        kind_name = format_info(fmt).channels[0].kind.value
+        p = _key(path, "clear")
+        if kind_name == "UINT":
+            lst = _list(d.get("clear", [0]), p, "a list of 1 to 4 integers")
+            if not 1 <= len(lst) <= 4:
+                _fail(p, f"expected 1 to 4 integers, got {len(lst)}")
+            vals = [_int(x, _idx(p, i), 0, _U32) for i, x in enumerate(lst)]
+        else:
+            vals = _floats(d.get("clear", [0.0]), p, (1, 4), finite=False)
+        clear = tuple(vals + [0] * (4 - len(vals)))
+    return ResourceSpec(name, kind, fmt, w, h, slices, cube, 0, 0, False, clear)
+
+
+_VIEW_KEYS = ("resource", "dimension", "first_slice", "array_size")
+_VIEW_DIMENSIONS = {"shader_resource": ("TEXTURE2D", "TEXTURE2DARRAY", "TEXTURECUBE"),
+                    "render_target": ("TEXTURE2D", "TEXTURE2DARRAY"),
+                    "depth_stencil": ("TEXTURE2D", "TEXTURE2DARRAY"),
+                    "unordered_access": ("TEXTURE2D", "TEXTURE2DARRAY")}
+
+
+def _view(v: Any, path: str, use: str, resources: Mapping[str, ResourceSpec],
+          extra: Sequence[str] = ()) -> tuple[ViewSpec, dict[str, Any]]:
+    """A view of a named resource: its name, or {resource, dimension, first_slice, array_size}
+    (plus the ``extra`` keys of the caller, returned as given)."""
+    d = {"resource": v} if isinstance(v, str) else _obj(
+        v, path, _VIEW_KEYS + tuple(extra), "a resource name or {\"resource\": name, ...}")
+    if "resource" not in d:
+        _fail(path, "missing \"resource\" (the name of an entry of the top-level \"resources\")")
+    p = _key(path, "resource") if isinstance(v, dict) else path
+    name = _str(d["resource"], p)
+    if name not in resources:
+        known = list(resources)
+        _fail(p, f"no resource named {name!r}{_suggest(name, known)}"
+                 + (f" (resources: {', '.join(known)})" if known else
+                    "; declare it in the top-level \"resources\""))
+    r = resources[name]
+    label = use.replace("_", " ")
+    if r.kind == "structured_buffer":
+        if use != "unordered_access":
+            _fail(p, f"{name!r} is a structured buffer; it can only be bound as a UAV here "
+                     "(buffer SRVs are not supported in draws)")
+        for k in ("dimension", "first_slice", "array_size"):
+            if k in d:
+                _fail(_key(path, k), "a buffer view covers the whole buffer; remove it")
+        return ViewSpec(name, "BUFFER", 0, r.count), d
+    if use == "depth_stencil" and not r.is_depth:
+        _fail(p, f"{name!r} is {r.format.dxgi_name}; a depth-stencil view needs a depth format "
+                 f"({', '.join(f.dxgi_name for f in DEPTH_FORMATS)})")
+    if use in ("render_target", "unordered_access") and r.is_depth:
+        _fail(p, f"{name!r} is the depth texture {r.format.dxgi_name}; it cannot be a {label} "
+                 "view")
+    first = _int(d.get("first_slice", 0), _key(path, "first_slice"), 0, r.array_size - 1)
+    count = _int(d.get("array_size", r.array_size - first), _key(path, "array_size"), 1,
+                 r.array_size - first)
+    dims = _VIEW_DIMENSIONS[use]
+    if "dimension" in d:
+        dim = _str(d["dimension"], _key(path, "dimension")).upper()
+        dim = re.sub(r"^D3D11_(SRV|RTV|DSV|UAV)_DIMENSION_", "", dim)
+        if dim not in dims:
+            _fail(_key(path, "dimension"), f"{d['dimension']!r} is not a {label} view "
+                                           f"dimension; use one of {', '.join(dims)}"
+                                           f"{_suggest(dim, dims)}")
+    else:
+        dim = ("TEXTURECUBE" if r.cube and use == "shader_resource" and count == 6
+               else "TEXTURE2DARRAY" if count > 1 else "TEXTURE2D")
+    if dim == "TEXTURE2D" and count != 1:
+        _fail(path, "a TEXTURE2D view has one slice; give \"array_size\": 1 or "
+                    "\"dimension\": \"TEXTURE2DARRAY\"")
+    if dim == "TEXTURECUBE" and (not r.cube or count != 6):
+        _fail(path, "a TEXTURECUBE view needs 6 slices of a \"cube\": true resource")
+    return ViewSpec(name, dim, first, count), d
+
+
+def _uavs(g: _Given | None, resources: Mapping[str, ResourceSpec], first_slot: int,
+          counters: set[str]) -> Mapping[int, UavSpec]:
+    """u# -> UAV; ``first_slot`` is the lowest register allowed (the output merger's UAVs
+    follow its render targets); ``counters`` collects the counter buffers bound so far."""
+    if g is None:
+        return MappingProxyType({})
+    out: dict[int, UavSpec] = {}
+    for name, v, p in _items(g):
+        slot = _slot(name, p, "u", _UAV_SLOTS)
+        if slot < first_slot:
+            _fail(p, f"u{slot} is taken by render target {slot}: the output merger's UAV slots "
+                     f"follow its render targets (D3D11 OMSetRenderTargetsAndUnorderedAccessViews"
+                     f" UAVStartSlot >= NumRTVs); use u{first_slot} or above")
+        view, d = _view(v, p, "unordered_access", resources, ("initial_count",))
+        r = resources[view.resource]
+        if "initial_count" in d:
+            if not r.counter:
+                _fail(_key(p, "initial_count"), f"{view.resource!r} has no hidden counter; give "
+                                                "the resource \"counter\": true")
+            count = _int(d["initial_count"], _key(p, "initial_count"), -1, _U32 - 1)
+        else:
+            count = 0 if r.counter and view.resource not in counters else -1
+        if r.counter:
+            counters.add(view.resource)
+        out[slot] = UavSpec(slot, view, count)
+    return MappingProxyType(dict(sorted(out.items())))
+
+
+def _target_views(g: _Given, resources: Mapping[str, ResourceSpec]) -> tuple[ViewSpec, ...]:
+    lst = _list(g.value, g.path, "a list of render-target views (resource names)")
+    if len(lst) > _MAX_TARGETS:
+        _fail(g.path, f"at most {_MAX_TARGETS} render targets, got {len(lst)}")
+    return tuple(_view(e, _idx(g.path, i), "render_target", resources)[0]
+                 for i, e in enumerate(lst))
+
+
+def _check_output_merger(draw_path: str, rtvs: Sequence[ViewSpec], dsv: ViewSpec | None,
+                         resources: Mapping[str, ResourceSpec], where: str) -> None:
+    """D3D11 OMSetRenderTargets: every view of one size and slice count."""
+    views = list(rtvs) + ([dsv] if dsv is not None else [])
+    if not views:
+        return
+    first = resources[views[0].resource]
+    for v in views[1:]:
+        r = resources[v.resource]
+        if (r.width, r.height, v.array_size) != (first.width, first.height, views[0].array_size):
+            _fail(_key(draw_path, where), f"{v.resource!r} ({r.width}x{r.height}, "
+                                          f"{v.array_size} slices) and {views[0].resource!r} "
+                                          f"({first.width}x{first.height}, {views[0].array_size} "
+                                          "slices) differ; D3D11 binds render targets and the "
+                                          "depth-stencil view of one size and array size together")
+
+
+@dataclass(frozen=True)
+class DispatchSpec:
+    """A compute step: Dispatch(groups) with the compute stage's constant buffers, textures,
+    samplers and UAVs (CSSet*)."""
+
+    cs: ShaderSpec
+    defines: tuple[tuple[str, str], ...]
+    groups: tuple[int, int, int]
+    cbuffers: Mapping[int, CBufferSpec]
+    textures: Mapping[int, TextureSpec]
+    resource_views: Mapping[int, ViewSpec]
+    samplers: Mapping[int, SamplerSpec]
+    uavs: Mapping[int, UavSpec]
+
+    @property
+    def shaders(self) -> tuple[ShaderSpec, ...]:
+        return (self.cs,)
+
+
+_DISPATCH_KEYS = ("dispatch", "shaders", "defines", "cbuffers", "textures", "samplers", "uavs")
+_MAX_GROUPS = 65535                # D3D11_CS_DISPATCH_MAX_THREAD_GROUPS_PER_DIMENSION
+
+
+def _dispatch(entry: dict[str, Any], path: str, base_dir: Path,
+              resources: Mapping[str, ResourceSpec], counters: set[str]) -> DispatchSpec:
+    d = _obj(entry, path, _DISPATCH_KEYS, "a dispatch step")
+    p = _key(path, "dispatch")
+    lst = _list(d["dispatch"], p, "[x, y, z] thread groups")
+    if not 1 <= len(lst) <= 3:
+        _fail(p, f"expected 1 to 3 thread-group counts [x, y, z], got {len(lst)}")
+    groups = [_int(x, _idx(p, i), 0, _MAX_GROUPS) for i, x in enumerate(lst)] + [1] * (3 - len(lst))
+    sp = _key(path, "shaders")
+    if "shaders" not in d:
+        _fail(sp, "missing; a dispatch needs a compute shader: \"shaders\": {\"cs\": {\"file\": ...}}")
+    stages = _obj(d["shaders"], sp, ("cs",), "an object like {\"cs\": {\"file\": \"x.hlsl\"}}")
+    if "cs" not in stages:
+        _fail(_key(sp, "cs"), "missing; a dispatch runs a compute shader")
+    cs = _shader("cs", stages["cs"], _key(sp, "cs"), base_dir)
+    g = {k: _Given(d[k], _key(path, k)) for k in d}
+    textures, views = _textures(g.get("textures"), base_dir, resources)
+    return DispatchSpec(cs, _defines(g.get("defines")), (groups[0], groups[1], groups[2]),
+                        _cbuffers(g.get("cbuffers")), textures, views, _samplers(g.get("samplers")),
+                        _uavs(g.get("uavs"), resources, 0, counters))
+
+
+def _bind_uses(steps: Sequence[Any], scene_views: Sequence[tuple[str, str]],
+               resources: dict[str, ResourceSpec]) -> dict[str, ResourceSpec]:
+    """Each resource with the BindFlags its bindings need; one left unbound is an error (it
+    would only be cleared), and a draw may not read a resource it also writes."""
+    uses: dict[str, set[str]] = {n: set() for n in resources}
+    for name, use in scene_views:
+        uses[name].add(use)
+    for i, s in enumerate(steps):
+        step_uses: dict[str, set[str]] = {}
+        views = [(v, "shader_resource") for v in s.resource_views.values()]
+        views += [(u.view, "unordered_access") for u in s.uavs.values()]
+        if isinstance(s, DrawSpec):
+            views += [(v, "render_target") for v in s.render_target_views or ()]
+            if s.depth_view is not None:
+                views += [(s.depth_view, "depth_stencil")]
+        for v, use in views:
+            uses[v.resource].add(use)
+            step_uses.setdefault(v.resource, set()).add(use)
+        for name, u in step_uses.items():
+            if "shader_resource" in u and len(u) > 1:
+                other = sorted(u - {"shader_resource"})[0].replace("_", " ")
+                _fail(_idx("draws", i), f"{name!r} is read through a texture register and bound "
+                                        f"as a {other} view in the same step; D3D11 unbinds the "
+                                        "shader-resource view (\"Resource being set to OM ... is "
+                                        "still bound on input\"): use another resource")
+    out = {}
+    for name, r in resources.items():
+        if not uses[name]:
+            _fail(_key("resources", name), "this resource is never bound; remove it or bind it")
+        out[name] = replace(r, bind=frozenset(uses[name]))
+    return out
+
+
+# --------------------------------------------------------------------------------------------
 # a draw
 
 
@@ -1363,8 +1778,37 @@ _COUNT_KEYS = ("vertex_count", "index_count", "instance_count", "start_vertex", 
 
 
 def _draw(inputs: dict[str, _Given], draw_path: str, base_dir: Path,
-          targets: tuple[RenderTargetSpec, ...], has_depth: bool) -> DrawSpec:
+          targets: tuple[RenderTargetSpec, ...], depth: DepthBufferSpec | None,
+          resources: Mapping[str, ResourceSpec], counters: set[str]) -> DrawSpec:
     get = inputs.get
+    rtvs = None
+    if "render_targets" in inputs:
+        rtvs = _target_views(inputs["render_targets"], resources)
+    frame_depth = rtvs is None and depth is not None
+    dsv = None
+    if "depth_stencil_view" in inputs:
+        g = inputs["depth_stencil_view"]
+        frame_depth = False
+        if g.value is not None:
+            dsv = _view(g.value, g.path, "depth_stencil", resources)[0]
+    if rtvs is not None or dsv is not None:
+        _check_output_merger(draw_path, rtvs or (), dsv, resources,
+                             "render_targets" if rtvs else "depth_stencil_view")
+        if rtvs is None:
+            if depth is None:
+                rtvs = ()
+            else:
+                _fail(_key(draw_path, "depth_stencil_view"),
+                      "a draw into the frame's render targets uses the frame's depth buffer; "
+                      "give \"render_targets\" too (or [] for depth only)")
+        first = resources[(list(rtvs) + [dsv])[0].resource]
+        size = (first.width, first.height)
+        depth_format = resources[dsv.resource].format if dsv is not None else None
+        n_targets = len(rtvs)
+    else:
+        size = (targets[0].width, targets[0].height)
+        depth_format = depth.format if frame_depth and depth is not None else None
+        n_targets = len(targets)
     vs, ps, gs = _shaders(get("shaders"), draw_path, base_dir)
     defines = _defines(get("defines"))
     nan_clamp = _bool(get("nan_clamp").value, get("nan_clamp").path) if "nan_clamp" in inputs else False
@@ -1392,8 +1836,14 @@ def _draw(inputs: dict[str, _Given], draw_path: str, base_dir: Path,
             _fail(draw_path, "nothing to draw: give \"vertices\", \"indices\" or \"vertex_count\"")
     vertex_count = counts.get("vertex_count", vb.count if vb is not None else 0)
     rasterizer, scissor = _rasterizer(get("rasterizer"))
-    blend, blend_factor = _blend(get("blend"), len(targets))
+    blend, blend_factor = _blend(get("blend"), max(1, n_targets))
     index_count = counts.get("index_count", len(ib.values) if ib is not None else 0)
+    textures, resource_views = _textures(get("textures"), base_dir, resources)
+    stencil_ref = (_int(inputs["stencil_ref"].value, inputs["stencil_ref"].path, 0, 0xFF)
+                   if "stencil_ref" in inputs else 0)
+    uavs = _uavs(get("uavs"), resources, n_targets, counters)
+    if uavs and ps is None:
+        _fail(_key(draw_path, "uavs"), "UAVs of a draw are the pixel shader's; add a \"ps\"")
     return DrawSpec(
         vs=vs, ps=ps, gs=gs, defines=defines, nan_clamp=nan_clamp, input_layout=layout,
         vertex_buffer=vb, index_buffer=ib, topology=topology,
@@ -1401,10 +1851,12 @@ def _draw(inputs: dict[str, _Given], draw_path: str, base_dir: Path,
         instance_count=counts.get("instance_count", 1),
         start_vertex=counts.get("start_vertex", 0), start_index=counts.get("start_index", 0),
         base_vertex=counts.get("base_vertex", 0), start_instance=counts.get("start_instance", 0),
-        cbuffers=_cbuffers(get("cbuffers")), textures=_textures(get("textures"), base_dir),
+        cbuffers=_cbuffers(get("cbuffers")), textures=textures,
         samplers=_samplers(get("samplers")), rasterizer=rasterizer, scissor=scissor,
-        depth_stencil=_depth_stencil(get("depth_stencil"), has_depth), blend=blend,
-        blend_factor=blend_factor, viewport=_viewport(get("viewport"), targets[0]))
+        depth_stencil=_depth_stencil(get("depth_stencil"), depth_format), blend=blend,
+        blend_factor=blend_factor, viewport=_viewport(get("viewport"), size),
+        render_target_views=rtvs, depth_view=dsv, frame_depth=frame_depth,
+        resource_views=resource_views, uavs=uavs, stencil_ref=stencil_ref)
 
 
 # --------------------------------------------------------------------------------------------
@@ -1420,9 +1872,11 @@ def parse(data: Any, base_dir: Path | str = ".", *, file: Path | str | None = No
     targets = _render_targets(top.get("render_target"), "render_target", clear)
     depth = _depth_buffer(top.get("depth_buffer"), "depth_buffer")
     description = _str(top.get("description", ""), "description")
-    draws: list[DrawSpec] = []
+    resources = _resources(top.get("resources"), "resources")
+    counters: set[str] = set()
+    draws: list[DrawSpec | DispatchSpec] = []
     if "draws" in top:
-        entries = _list(top["draws"], "draws", "a list of draw objects")
+        entries = _list(top["draws"], "draws", "a list of draw (or dispatch) objects")
         for i, e in enumerate(entries):
             p = _idx("draws", i)
             if isinstance(e, dict):
@@ -1430,12 +1884,30 @@ def parse(data: Any, base_dir: Path | str = ".", *, file: Path | str | None = No
                     if k in _SCENE_KEYS:
                         _fail(_key(p, k), f"{k} belongs to the whole scene; move it to the "
                                           "top level")
-            entry = _obj(e, p, _DRAW_KEYS, "a draw object")
-            draws.append(_draw(_draw_inputs(top, entry, p), p, base, targets, depth is not None))
+            if isinstance(e, dict) and "dispatch" in e:
+                draws.append(_dispatch(e, p, base, resources, counters))
+                continue
+            entry = _obj(e, p, _DRAW_KEYS, "a draw object (or a dispatch: {\"dispatch\": "
+                                           "[x, y, z], ...})")
+            draws.append(_draw(_draw_inputs(top, entry, p), p, base, targets, depth, resources,
+                               counters))
     else:
-        draws.append(_draw(_draw_inputs(top, None, ""), "", base, targets, depth is not None))
+        draws.append(_draw(_draw_inputs(top, None, ""), "", base, targets, depth, resources,
+                           counters))
+    outputs: list[str] = []
+    if "outputs" in top:
+        for i, name in enumerate(_list(top["outputs"], "outputs", "a list of resource names")):
+            p = _idx("outputs", i)
+            if not isinstance(name, str) or name not in resources:
+                _fail(p, f"{_describe(name)} is not a resource of this scene"
+                         f"{_suggest(str(name), list(resources))}")
+            if name in outputs:
+                _fail(p, f"{name!r} is listed twice")
+            outputs.append(name)
+    resources = _bind_uses(draws, [], resources)
     return Scene(tuple(targets), depth, tuple(draws), base,
-                 None if file is None else Path(file), description)
+                 None if file is None else Path(file), description,
+                 MappingProxyType(resources), tuple(outputs))
 
 
 def loads(text: str, base_dir: Path | str = ".", *, file: Path | str | None = None) -> Scene:
@@ -1471,28 +1943,50 @@ def load(path: Path | str) -> Scene:
 @dataclass
 class SceneResult:
     """What rendering a scene produced: every colour target decoded (float32 (H, W, 4)), their
-    raw bytes, the depth plane (H, W) when there is a depth buffer, and frame times."""
+    raw bytes, the depth plane (H, W) when there is a depth buffer, frame times, and each
+    resource named in ``outputs`` (see ``read_output``)."""
 
     targets: list[np.ndarray]
     raw: list[np.ndarray]
     formats: list[Format]
     depth: np.ndarray | None
     frame_ms: list[float]
+    outputs: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def read_output(r: ResourceSpec, slices: Sequence[np.ndarray]) -> np.ndarray:
+    """An output resource from its raw bytes (one array per slice; a buffer is one slice):
+    colour textures as a shader reads them, (slices, H, W, 4) (float32, uint32 for UINT
+    formats); depth textures (slices, H, W, 2) float32 depth and stencil (0 without stencil);
+    structured buffers (count, stride / 4) uint32 words."""
+    if r.kind == "structured_buffer":
+        return np.frombuffer(bytes(slices[0]), "<u4").reshape(r.count, r.stride // 4).copy()
+    planes = []
+    for raw in slices:
+        raw = np.asarray(raw, np.uint8).reshape(r.height, r.width, -1)
+        if r.is_depth:
+            from .pipeline.formats import decode_depth, decode_stencil
+
+            dep = decode_depth(r.format, raw).astype(np.float32)
+            sten = (decode_stencil(r.format, raw).astype(np.float32)
+                    if r.format is Format.D24_UNORM_S8_UINT else np.zeros_like(dep))
+            planes.append(np.stack([dep, sten], axis=-1))
+        else:
+            planes.append(decode(r.format, raw))
+    return np.stack(planes)
 
 
 def render(scene: Scene, *, frames: int = 1, strict: bool = False) -> SceneResult:
     """Draw ``scene`` with hlslpy's Device/DeviceContext, one D3D11 call per scene field.
 
     Shaders are compiled once; with ``frames > 1`` the frame (resource creation, clears,
-    draws) is repeated and each repetition timed, compilation excluded.
+    steps) is repeated and each repetition timed, compilation excluded.
     """
     import time
 
     import hlslpy
 
     from .pipeline.context import create_device
-    from .pipeline.ia import InputElementDesc
-    from .pipeline.resources import BindFlag, BufferDesc, SubresourceData, Texture2DDesc
 
     compiled: dict[tuple[Any, ...], Any] = {}
 
@@ -1514,76 +2008,223 @@ def render(scene: Scene, *, frames: int = 1, strict: bool = False) -> SceneResul
     for _ in range(max(1, frames)):
         t0 = time.perf_counter()
         dev, ctx = create_device(strict=strict)
+        frame = _Frame(scene, dev, ctx)
+        for step in scene.draws:
+            if isinstance(step, DispatchSpec):
+                frame.dispatch(step, shader(step.cs, dict(step.defines)))
+            else:
+                defines = dict(step.defines)
+                frame.draw(step, *(shader(sp, defines) if sp is not None else None
+                                   for sp in (step.vs, step.gs, step.ps)))
+        times.append((time.perf_counter() - t0) * 1000.0)
+        result = frame.result(times)
+    assert result is not None
+    return result
+
+
+class _Frame:
+    """One frame on a device: the frame's targets and the scene's resources, created and
+    cleared up front, then one method per step, each a sequence of D3D11 calls."""
+
+    def __init__(self, scene: Scene, dev: Any, ctx: Any) -> None:
+        from .pipeline.output_merger import ClearFlag
+        from .pipeline.resources import BindFlag, Texture2DDesc
+
+        self.scene, self.dev, self.ctx = scene, dev, ctx
         w, h = scene.width, scene.height
-        rt_tex, rtvs = [], []
+        self.rt_tex, self.rtvs = [], []
         for rt in scene.render_targets:
             tex = dev.create_texture2d(Texture2DDesc(rt.width, rt.height, 1, 1, rt.format,
                                                      bind_flags=BindFlag.RENDER_TARGET))
             rtv = dev.create_render_target_view(tex)
             ctx.clear_render_target_view(rtv, rt.clear)
-            rt_tex.append(tex)
-            rtvs.append(rtv)
-        dsv = None
-        depth_tex = None
-        if scene.depth_buffer is not None:
-            depth_tex = dev.create_texture2d(Texture2DDesc(w, h, 1, 1, scene.depth_buffer.format,
-                                                           bind_flags=BindFlag.DEPTH_STENCIL))
-            dsv = dev.create_depth_stencil_view(depth_tex)
-            ctx.clear_depth_stencil_view(dsv, 1, scene.depth_buffer.clear, 0)
-        ctx.om_set_render_targets(rtvs, dsv)
-        for d in scene.draws:
-            defines = dict(d.defines)
-            vs = dev.create_vertex_shader(shader(d.vs, defines))
-            ctx.vs_set_shader(vs)
-            ctx.ps_set_shader(dev.create_pixel_shader(shader(d.ps, defines)) if d.ps else None)
-            ctx.gs_set_shader(dev.create_geometry_shader(shader(d.gs, defines)) if d.gs else None)
-            if d.input_layout:
-                ctx.ia_set_input_layout(dev.create_input_layout(
-                    [InputElementDesc(e.semantic, e.index, e.format, 0, e.offset) for e in d.input_layout], vs))
+            self.rt_tex.append(tex)
+            self.rtvs.append(rtv)
+        self.dsv = self.depth_tex = None
+        db = scene.depth_buffer
+        if db is not None:
+            self.depth_tex = dev.create_texture2d(Texture2DDesc(
+                w, h, 1, 1, db.format, bind_flags=BindFlag.DEPTH_STENCIL))
+            self.dsv = dev.create_depth_stencil_view(self.depth_tex)
+            flags = ClearFlag.DEPTH | (ClearFlag.STENCIL if db.format is Format.D24_UNORM_S8_UINT
+                                       else 0)
+            ctx.clear_depth_stencil_view(self.dsv, flags, db.clear, db.clear_stencil)
+        self.resources = {name: self._create(r) for name, r in scene.resources.items()}
+        self.views: dict[tuple[ViewSpec, str], Any] = {}
+        self.bound_srvs: set[int] = set()
+
+    def _create(self, r: ResourceSpec) -> Any:
+        from .pipeline.resources import (
+            BindFlag,
+            BufferDesc,
+            ResourceMiscFlag,
+            SubresourceData,
+            Texture2DDesc,
+        )
+
+        flags = BindFlag.NONE
+        for use in r.bind:
+            flags |= BindFlag[use.upper()]
+        data = r.initial_slice()
+        if r.kind == "structured_buffer":
+            return self.dev.create_buffer(BufferDesc(
+                r.stride * r.count, bind_flags=flags, misc_flags=ResourceMiscFlag.BUFFER_STRUCTURED,
+                structure_byte_stride=r.stride), SubresourceData(data))
+        misc = ResourceMiscFlag.TEXTURECUBE if r.cube else ResourceMiscFlag.NONE
+        return self.dev.create_texture2d(Texture2DDesc(
+            r.width, r.height, 1, r.array_size, r.texture_format, bind_flags=flags,
+            misc_flags=misc), [SubresourceData(data)] * r.array_size)
+
+    def view(self, v: ViewSpec, use: str) -> Any:
+        """The D3D11 view of ``v`` for ``use``, made once per frame."""
+        from .pipeline import resources as res
+
+        key = (v, use)
+        if key in self.views:
+            return self.views[key]
+        r = self.scene.resources[v.resource]
+        obj = self.resources[v.resource]
+        fmt = r.view_format(use)
+        slices = dict(first_array_slice=v.first_slice, array_size=v.array_size)
+        if v.dimension != "TEXTURE2DARRAY":
+            slices = {}
+        if use == "shader_resource":
+            made = self.dev.create_shader_resource_view(obj, res.ShaderResourceViewDesc(
+                fmt, res.SrvDimension[v.dimension], most_detailed_mip=0, mip_levels=1, **slices))
+        elif use == "render_target":
+            made = self.dev.create_render_target_view(obj, res.RenderTargetViewDesc(
+                fmt, res.RtvDimension[v.dimension], mip_slice=0, **slices))
+        elif use == "depth_stencil":
+            made = self.dev.create_depth_stencil_view(obj, res.DepthStencilViewDesc(
+                fmt, res.DsvDimension[v.dimension], mip_slice=0, **slices))
+        elif v.dimension == "BUFFER":
+            made = self.dev.create_unordered_access_view(obj, res.UnorderedAccessViewDesc(
+                Format.UNKNOWN, res.UavDimension.BUFFER, first_element=0, num_elements=r.count,
+                flags=res.BufferUavFlag.COUNTER if r.counter else 0))
+        else:
+            made = self.dev.create_unordered_access_view(obj, res.UnorderedAccessViewDesc(
+                fmt, res.UavDimension[v.dimension], mip_slice=0, **slices))
+        self.views[key] = made
+        return made
+
+    def _uav_list(self, uavs: Mapping[int, UavSpec]) -> tuple[int, list[Any], list[int]]:
+        start = min(uavs)
+        views = [None] * (max(uavs) - start + 1)
+        counts = [-1] * len(views)
+        for slot, u in uavs.items():
+            views[slot - start] = self.view(u.view, "unordered_access")
+            counts[slot - start] = u.initial_count
+        return start, views, [c & _U32 for c in counts]
+
+    def _bind_inputs(self, stages: Sequence[str], spec: Any) -> None:
+        """cbuffers, textures (uploaded or views of scene resources) and samplers of a step,
+        on the same registers of every stage it runs; the previous step's resource views are
+        unbound first (a resource it read may be a target now)."""
+        from .pipeline.resources import BindFlag, BufferDesc, SubresourceData, Texture2DDesc
+
+        dev, ctx = self.dev, self.ctx
+        for slot in self.bound_srvs:
+            for stage in ("vs", "gs", "ps", "cs"):
+                getattr(ctx, f"{stage}_set_shader_resources")(slot, [None])
+        self.bound_srvs = set(spec.resource_views)
+        cbs = {slot: dev.create_buffer(BufferDesc(len(cb.data), bind_flags=BindFlag.CONSTANT_BUFFER),
+                                       SubresourceData(cb.data)) for slot, cb in spec.cbuffers.items()}
+        srvs = {}
+        for slot, t in spec.textures.items():
+            tex = dev.create_texture2d(Texture2DDesc(t.width, t.height, t.mip_levels, 1, t.format),
+                                       [SubresourceData(lv.data) for lv in t.levels])
+            srvs[slot] = dev.create_shader_resource_view(tex)
+        samps = {slot: dev.create_sampler_state(s.desc) for slot, s in spec.samplers.items()}
+        self.pending = (stages, cbs, srvs, samps, spec.resource_views)
+
+    def _set_inputs(self) -> None:
+        stages, cbs, srvs, samps, views = self.pending
+        ctx = self.ctx
+        for stage in stages:
+            for slot, b in cbs.items():
+                getattr(ctx, f"{stage}_set_constant_buffers")(slot, [b])
+            for slot, v in srvs.items():
+                getattr(ctx, f"{stage}_set_shader_resources")(slot, [v])
+            for slot, v in views.items():
+                getattr(ctx, f"{stage}_set_shader_resources")(slot, [self.view(v, "shader_resource")])
+            for slot, s in samps.items():
+                getattr(ctx, f"{stage}_set_samplers")(slot, [s])
+
+    def draw(self, d: DrawSpec, vs_sh: Any, gs_sh: Any, ps_sh: Any) -> None:
+        from .pipeline.ia import InputElementDesc
+        from .pipeline.resources import BindFlag, BufferDesc, SubresourceData
+
+        dev, ctx = self.dev, self.ctx
+        vs = dev.create_vertex_shader(vs_sh)
+        ctx.vs_set_shader(vs)
+        ctx.ps_set_shader(dev.create_pixel_shader(ps_sh) if ps_sh is not None else None)
+        ctx.gs_set_shader(dev.create_geometry_shader(gs_sh) if gs_sh is not None else None)
+        if d.input_layout:
+            ctx.ia_set_input_layout(dev.create_input_layout(
+                [InputElementDesc(e.semantic, e.index, e.format, 0, e.offset) for e in d.input_layout], vs))
+        else:
+            ctx.ia_set_input_layout(None)
+        if d.vertex_buffer is not None:
+            vb = dev.create_buffer(BufferDesc(len(d.vertex_buffer.data), bind_flags=BindFlag.VERTEX_BUFFER),
+                                   SubresourceData(d.vertex_buffer.data))
+            ctx.ia_set_vertex_buffers(0, [vb], [d.vertex_buffer.stride], [0])
+        if d.index_buffer is not None:
+            ib = dev.create_buffer(BufferDesc(len(d.index_buffer.data), bind_flags=BindFlag.INDEX_BUFFER),
+                                   SubresourceData(d.index_buffer.data))
+            ctx.ia_set_index_buffer(ib, d.index_buffer.format, 0)
+        ctx.ia_set_primitive_topology(d.topology)
+        self._bind_inputs(("vs", "ps", "gs"), d)
+        if d.render_target_views is None:
+            rtvs, dsv = self.rtvs, (self.dsv if d.frame_depth else None)
+        else:
+            rtvs = [self.view(v, "render_target") for v in d.render_target_views]
+            dsv = self.view(d.depth_view, "depth_stencil") if d.depth_view is not None else None
+        if d.uavs:
+            start, uavs, counts = self._uav_list(d.uavs)
+            ctx.om_set_render_targets_and_unordered_access_views(
+                len(rtvs), rtvs, dsv, start, len(uavs), uavs, counts)
+        else:
+            ctx.om_set_render_targets(rtvs, dsv)
+        self._set_inputs()
+        ctx.rs_set_state(dev.create_rasterizer_state(d.rasterizer))
+        if d.scissor is not None:
+            ctx.rs_set_scissor_rects([d.scissor])
+        ctx.om_set_depth_stencil_state(dev.create_depth_stencil_state(d.depth_stencil), d.stencil_ref)
+        ctx.om_set_blend_state(dev.create_blend_state(d.blend), d.blend_factor)
+        ctx.rs_set_viewports([d.viewport])
+        if d.index_buffer is not None:
+            ctx.draw_indexed_instanced(d.index_count, d.instance_count, d.start_index, d.base_vertex,
+                                       d.start_instance)
+        else:
+            ctx.draw_instanced(d.vertex_count, d.instance_count, d.start_vertex, d.start_instance)
+
+    def dispatch(self, d: DispatchSpec, cs_sh: Any) -> None:
+        ctx = self.ctx
+        ctx.cs_set_shader(self.dev.create_compute_shader(cs_sh))
+        self._bind_inputs(("cs",), d)
+        if d.uavs:
+            start, uavs, counts = self._uav_list(d.uavs)
+            ctx.cs_set_unordered_access_views(start, uavs, counts)
+        self._set_inputs()
+        ctx.dispatch(*d.groups)
+        if d.uavs:                          # a later draw may read what the dispatch wrote
+            ctx.cs_set_unordered_access_views(start, [None] * len(uavs))
+
+    def result(self, times: list[float]) -> SceneResult:
+        outputs = {}
+        for name in self.scene.outputs:
+            r = self.scene.resources[name]
+            obj = self.resources[name]
+            if r.kind == "structured_buffer":
+                slices = [obj.to_numpy()]
             else:
-                ctx.ia_set_input_layout(None)
-            if d.vertex_buffer is not None:
-                vb = dev.create_buffer(BufferDesc(len(d.vertex_buffer.data), bind_flags=BindFlag.VERTEX_BUFFER),
-                                       SubresourceData(d.vertex_buffer.data))
-                ctx.ia_set_vertex_buffers(0, [vb], [d.vertex_buffer.stride], [0])
-            if d.index_buffer is not None:
-                ib = dev.create_buffer(BufferDesc(len(d.index_buffer.data), bind_flags=BindFlag.INDEX_BUFFER),
-                                       SubresourceData(d.index_buffer.data))
-                ctx.ia_set_index_buffer(ib, d.index_buffer.format, 0)
-            ctx.ia_set_primitive_topology(d.topology)
-            cbs = {slot: dev.create_buffer(BufferDesc(len(cb.data), bind_flags=BindFlag.CONSTANT_BUFFER),
-                                           SubresourceData(cb.data)) for slot, cb in d.cbuffers.items()}
-            srvs = {}
-            for slot, t in d.textures.items():
-                tex = dev.create_texture2d(Texture2DDesc(t.width, t.height, t.mip_levels, 1, t.format),
-                                           [SubresourceData(lv.data) for lv in t.levels])
-                srvs[slot] = dev.create_shader_resource_view(tex)
-            samps = {slot: dev.create_sampler_state(s.desc) for slot, s in d.samplers.items()}
-            for stage in ("vs", "ps", "gs"):
-                for slot, b in cbs.items():
-                    getattr(ctx, f"{stage}_set_constant_buffers")(slot, [b])
-                for slot, v in srvs.items():
-                    getattr(ctx, f"{stage}_set_shader_resources")(slot, [v])
-                for slot, s in samps.items():
-                    getattr(ctx, f"{stage}_set_samplers")(slot, [s])
-            ctx.rs_set_state(dev.create_rasterizer_state(d.rasterizer))
-            if d.scissor is not None:
-                ctx.rs_set_scissor_rects([d.scissor])
-            ctx.om_set_depth_stencil_state(dev.create_depth_stencil_state(d.depth_stencil), 0)
-            ctx.om_set_blend_state(dev.create_blend_state(d.blend), d.blend_factor)
-            ctx.rs_set_viewports([d.viewport])
-            if d.index_buffer is not None:
-                ctx.draw_indexed_instanced(d.index_count, d.instance_count, d.start_index, d.base_vertex,
-                                           d.start_instance)
-            else:
-                ctx.draw_instanced(d.vertex_count, d.instance_count, d.start_vertex, d.start_instance)
-        times.append((time.perf_counter() - t0) * 1000.0)
-        result = SceneResult([t.to_numpy().astype(np.float32) for t in rt_tex],
-                             [np.array(t.raw_subresource(0, 0)) for t in rt_tex],
-                             [rt.format for rt in scene.render_targets],
-                             depth_tex.to_numpy() if depth_tex is not None else None, times)
-    assert result is not None
-    return result
+                slices = [np.array(obj.raw_subresource(0, k)) for k in range(r.array_size)]
+            outputs[name] = read_output(r, slices)
+        return SceneResult([t.to_numpy().astype(np.float32) for t in self.rt_tex],
+                           [np.array(t.raw_subresource(0, 0)) for t in self.rt_tex],
+                           [rt.format for rt in self.scene.render_targets],
+                           self.depth_tex.to_numpy() if self.depth_tex is not None else None,
+                           list(times), outputs)
 
 
 def target_rgba8(result: SceneResult, k: int = 0) -> np.ndarray:
@@ -1608,4 +2249,5 @@ def save_target_png(result: SceneResult, k: int, path: str | Path) -> None:
 
 #: The name the differential tests look for.
 render_with_pipeline = render
-__all__ += ["SceneResult", "render", "render_with_pipeline", "target_rgba8", "save_target_png"]
+__all__ += ["SceneResult", "render", "render_with_pipeline", "target_rgba8", "save_target_png",
+            "read_output"]

@@ -551,7 +551,7 @@ def test_errors_render_target_and_depth() -> None:
     fails(scene(depth_buffer=True, depth_stencil={"depth_func": "LES"}),
           "depth_stencil.depth_func", "did you mean 'LESS'")
     fails(scene(depth_stencil={"stencil_enable": True}), "depth_stencil.stencil_enable",
-          "unknown key")
+          "D24_UNORM_S8_UINT", "no depth buffer")
 
 
 def test_errors_shaders(tmp_path: Path) -> None:

@@ -1,5 +1,5 @@
 """Writes the scene files whose numbers are computed (matrices, a sphere mesh):
-texture_mips_floor.json and lit_sphere.json.  Run it from anywhere; the files are committed, so
+texture_mips_floor.json, lit_sphere.json, cube_target.json and shadow_pcf.json.  Run it from anywhere; the files are committed, so
 this only matters when changing those scenes."""
 
 from __future__ import annotations
@@ -132,6 +132,118 @@ def sphere() -> None:
     dump(HERE / "lit_sphere.json", scene, {"vertices": verts, "indices": idx})
 
 
+def orthographic_lh(w: float, h: float, near: float, far: float) -> np.ndarray:
+    """XMMatrixOrthographicLH."""
+    q = 1.0 / (far - near)
+    return np.array([[2 / w, 0, 0, 0], [0, 2 / h, 0, 0], [0, 0, q, 0], [0, 0, -q * near, 1]])
+
+
+def cube_faces() -> list[np.ndarray]:
+    """The six view-projections of a cube map at the origin, D3D11's face order and up vectors
+    (+X, -X, +Y, -Y, +Z, -Z), 90 degree field of view."""
+    at = ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1))
+    up = ((0, 1, 0), (0, 1, 0), (0, 0, -1), (0, 0, 1), (0, 1, 0), (0, 1, 0))
+    proj = perspective_fov_lh(math.pi / 2, 1.0, 0.1, 10.0)
+    return [look_at_lh([0, 0, 0], a, u) @ proj for a, u in zip(at, up, strict=True)]
+
+
+def cube_target() -> None:
+    size = 32
+    # an octahedron around the origin, one colour per corner, seen from inside
+    corners = {"+x": [2, 0, 0], "-x": [-2, 0, 0], "+y": [0, 2, 0], "-y": [0, -2, 0],
+               "+z": [0, 0, 2], "-z": [0, 0, -2]}
+    colors = {"+x": [1, 0.2, 0.2, 1], "-x": [0.2, 1, 1, 1], "+y": [0.2, 1, 0.2, 1],
+              "-y": [1, 0.2, 1, 1], "+z": [0.2, 0.3, 1, 1], "-z": [1, 1, 0.2, 1]}
+    verts = []
+    for sx in ("+x", "-x"):
+        for sy in ("+y", "-y"):
+            for sz in ("+z", "-z"):
+                verts += [{"POSITION": corners[k], "COLOR": colors[k]} for k in (sx, sy, sz)]
+    scene = {
+        "description": "Layered rendering into a cube map, then sampling it. Draw 0 sends the 8 "
+                       "triangles of an octahedron around the origin (a colour per corner) "
+                       "through a geometry shader that emits each triangle to all six faces of "
+                       "a 32x32 TEXTURECUBE render target (SV_RenderTargetArrayIndex = face, each "
+                       "face's LookAtLH x PerspectiveFovLH(90 degrees), faces shaded "
+                       "differently); draw 1 shows the cube unwrapped by longitude/latitude, "
+                       "sampled bilinearly with SampleLevel. The cube's six faces are an output "
+                       "too.",
+        "render_target": {"width": 96, "height": 48},
+        "clear_color": [0, 0, 0, 1],
+        "resources": {"cube": {"type": "texture2d", "width": size, "height": size, "cube": True,
+                               "format": "R8G8B8A8_UNORM", "clear": [0.1, 0.1, 0.1, 1]}},
+        "outputs": ["cube"],
+        "draws": [
+            {"render_targets": ["cube"],
+             "shaders": {"vs": {"file": "../shaders/cube.hlsl", "entry": "VSWorld"},
+                         "gs": {"file": "../shaders/cube.hlsl", "entry": "GSCube"},
+                         "ps": {"file": "../shaders/cube.hlsl", "entry": "PSFace"}},
+             "cbuffers": {"b1": [{"matrix": rows(m)} for m in cube_faces()]},
+             "rasterizer": {"cull": "none"},
+             "input_layout": [{"semantic": "POSITION", "format": "R32G32B32_FLOAT"},
+                              {"semantic": "COLOR", "format": "R32G32B32A32_FLOAT"}],
+             "vertices": verts},
+            {"shaders": {"vs": {"file": "../shaders/cube.hlsl", "entry": "VSScreen"},
+                         "ps": {"file": "../shaders/cube.hlsl", "entry": "PSUnwrap"}},
+             "textures": {"t0": {"resource": "cube"}},
+             "samplers": {"s0": {"filter": "linear"}},
+             "vertex_count": 3}],
+    }
+    (HERE / "cube_target.json").write_text(json.dumps(scene, indent=1) + "\n")
+
+
+def shadow_pcf() -> None:
+    w, h, size = 96, 72, 64
+    light_view = look_at_lh([-2.5, 4.0, -1.5], [0, 0, 0], [0, 1, 0])
+    light_vp = light_view @ orthographic_lh(7, 7, 0.5, 10)
+    view = look_at_lh([0, 3.5, -5.0], [0, 0.3, 0], [0, 1, 0])
+    camera_vp = view @ perspective_fov_lh(math.radians(55), w / h, 0.5, 20)
+
+    def quad(c, du, dv, color):
+        c, du, dv = (np.asarray(v, np.float64) for v in (c, du, dv))
+        p = [c - du - dv, c + du - dv, c + du + dv, c - du + dv]
+        pts = [p[0], p[3], p[2], p[0], p[2], p[1]]
+        return [{"POSITION": [round(float(x), 6) for x in q], "COLOR": color} for q in pts]
+
+    verts = quad([0, 0, 0], [3, 0, 0], [0, 0, 3], [0.8, 0.8, 0.75, 1])          # floor
+    verts += quad([0.3, 1.2, 0.2], [0.6, 0, 0], [0, 0.1, 0.6], [0.9, 0.3, 0.2, 1])   # tilted tile
+    verts += quad([-1.0, 0.6, 1.2], [0.35, 0, 0], [0, 0, 0.35], [0.2, 0.5, 0.9, 1])  # small tile
+    verts += quad([1.4, 0.8, -0.4], [0, 0.8, 0], [0.25, 0, 0.25], [0.3, 0.8, 0.3, 1])  # post
+    matrices = [{"matrix": rows(light_vp)}, {"matrix": rows(camera_vp)}, [1 / size, 0.02]]
+    layout = [{"semantic": "POSITION", "format": "R32G32B32_FLOAT"},
+              {"semantic": "COLOR", "format": "R32G32B32A32_FLOAT"}]
+    scene = {
+        "description": "A shadow map filtered with a comparison sampler. Draw 0 renders the "
+                       "depth of a floor, two tiles and a post from an orthographic light into a "
+                       "64x64 D32_FLOAT texture (no render target, no pixel shader); draw 1 "
+                       "draws the scene from the camera with the same texture as an R32_FLOAT "
+                       "shader resource, 3x3 SampleCmpLevelZero taps (PCF) with a "
+                       "COMPARISON_MIN_MAG_LINEAR_MIP_POINT sampler, LESS_EQUAL, and a depth "
+                       "bias of 0.02. The shadow map is an output too.",
+        "render_target": {"width": w, "height": h},
+        "clear_color": [0.1, 0.1, 0.15, 1],
+        "depth_buffer": True,
+        "resources": {"shadow": {"type": "texture2d", "width": size, "height": size,
+                                 "format": "D32_FLOAT", "clear": 1.0}},
+        "outputs": ["shadow"],
+        "input_layout": layout,
+        "vertices": verts,
+        "cbuffers": {"b0": matrices},
+        "rasterizer": {"cull": "none"},
+        "draws": [
+            {"render_targets": [], "depth_stencil_view": "shadow",
+             "shaders": {"vs": {"file": "../shaders/shadow.hlsl", "entry": "VSLight"}}},
+            {"shaders": {"vs": {"file": "../shaders/shadow.hlsl", "entry": "VSScene"},
+                         "ps": {"file": "../shaders/shadow.hlsl", "entry": "PSScene"}},
+             "textures": {"t0": {"resource": "shadow"}},
+             "samplers": {"s0": {"filter": "linear", "comparison": "LESS_EQUAL",
+                                 "address": "clamp"}}}],
+    }
+    (HERE / "shadow_pcf.json").write_text(json.dumps(scene, indent=1) + "\n")
+
+
 if __name__ == "__main__":
     floor()
     sphere()
+    cube_target()
+    shadow_pcf()

@@ -1,0 +1,96 @@
+// Geometry-shader scenes.  Thick lines: the vertex shader the book's section 2.7 GS
+// (tutorials/book/listings/ch2_07_gs_thick_line.hlsl, used unchanged) expects: NDC positions,
+// a colour and a half width (PSIZE0) per vertex.  Point sprites: each point becomes a
+// camera-facing square of `sprite.x` pixels with a round cut-out.
+cbuffer Frame : register(b0)
+{
+    float4 target;   // x, y: render-target width and height in pixels
+    float4 sprite;   // x: sprite size in pixels
+};
+
+struct ThickIn
+{
+    float2 position : POSITION;
+    float4 color : COLOR0;
+    float thick : PSIZE0;
+};
+
+struct ThickOut
+{
+    float4 position : SV_POSITION;
+    float4 color : COLOR0;
+    float thick : PSIZE0;
+};
+
+ThickOut VSThick(ThickIn v)
+{
+    ThickOut o;
+    o.position = float4(v.position, 0.0, 1.0);
+    o.color = v.color;
+    o.thick = v.thick;
+    return o;
+}
+
+struct ColorIn
+{
+    float4 position : SV_POSITION;
+    float4 color : COLOR0;
+};
+
+float4 PSColor(ColorIn i) : SV_Target
+{
+    return i.color;
+}
+
+// --- point sprites
+
+struct PointIn
+{
+    float3 pos : POSITION;     // pixels (x right, y down) and depth
+    float4 color : COLOR;
+};
+
+struct PointOut
+{
+    float4 pos : SV_Position;
+    float4 color : COLOR;
+};
+
+PointOut VSPoint(PointIn v)
+{
+    PointOut o;
+    o.pos = float4(v.pos.x / target.x * 2.0 - 1.0, 1.0 - v.pos.y / target.y * 2.0, v.pos.z, 1.0);
+    o.color = v.color;
+    return o;
+}
+
+struct SpriteOut
+{
+    float4 pos : SV_Position;
+    float4 color : COLOR;
+    float2 uv : TEXCOORD0;
+};
+
+[maxvertexcount(4)]
+void GSSprite(point PointOut p[1], inout TriangleStream<SpriteOut> stream)
+{
+    float2 half_size = sprite.x / target.xy;   // NDC units per half sprite
+    const float2 corners[4] = { float2(-1, 1), float2(1, 1), float2(-1, -1), float2(1, -1) };
+    [unroll]
+    for (int k = 0; k < 4; ++k)
+    {
+        SpriteOut o;
+        o.pos = float4(p[0].pos.xy + corners[k] * half_size, p[0].pos.zw);
+        o.color = p[0].color;
+        o.uv = corners[k] * float2(0.5, -0.5) + 0.5;
+        stream.Append(o);
+    }
+}
+
+float4 PSSprite(SpriteOut i) : SV_Target
+{
+    float2 d = i.uv * 2.0 - 1.0;
+    float r2 = dot(d, d);
+    clip(1.0 - r2);
+    return float4(i.color.rgb * (1.0 - 0.5 * r2), 1.0);
+}
