@@ -316,6 +316,155 @@ def lit_sphere(scene, res) -> None:
     assert math.isclose(float(img[48, 48, 3]), 1.0)
 
 
+# part 2
+
+
+@check
+def gs_thick_lines(scene, res) -> None:
+    img = res.targets[0]
+    expect(img, 0, 63, [0.05, 0.05, 0.1, 1])
+    # the centre of the red -> yellow line is NDC (0, 0): both triangles of its quad share the
+    # diagonal through it, where the colour is the mean of the ends (the gradient is ~2.6
+    # steps per pixel along the line)
+    expect(img, 32, 31, [1, 0.55, 0.2, 1], tol=4)
+    # the near-vertical purple line at NDC y ~ 0: half way between its end colours
+    expect(img, 47, 32, [0.6, 0.35, 1, 1], tol=4)
+
+
+@check
+def gs_point_sprites(scene, res) -> None:
+    img = res.targets[0]
+    # the sprite centred at (40.5, 20.25): pixel (40, 20) is 0.25 px from its centre
+    expect(img, 40, 20, [0.3, 0.5, 1, 1])
+    # (43, 43) is in the corner of the (50, 50) sprite's square, outside its disc: cleared
+    expect(img, 43, 43, [0, 0, 0, 1])
+    # (15, 14) is in the discs of the sprites at (12, 12) (depth 0.9) and (20, 16) (0.8): the
+    # nearer green one, shaded by r^2 = (4.5^2 + 1.5^2) / 7^2
+    r2 = (4.5 ** 2 + 1.5 ** 2) / 49
+    expect(img, 15, 14, [0.3 * (1 - r2 / 2), 1 - r2 / 2, 0.3 * (1 - r2 / 2), 1])
+
+
+@check
+def stencil_mask(scene, res) -> None:
+    img = res.targets[0]
+    a = coverage(64, 64, [(4, 4), (56, 10), (10, 50)])
+    b = coverage(64, 64, [(30, 20), (24, 62), (62, 58)])
+    stencil = a.astype(int) + b                     # REPLACE 1 on A, then INCR_SAT on B
+    right = coverage(64, 64, [(32, 0), (64, 0), (32, 64)]) | \
+        coverage(64, 64, [(64, 0), (64, 64), (32, 64)])
+    want = np.zeros((64, 64, 4))
+    want[..., 3] = 1
+    want[stencil == 1] = [1, 0.2, 0.2, 1]
+    want[stencil == 2] = [0.2, 1, 0.2, 1]
+    # the right half failed the depth test at 0.3: where (s & 2) == 0 the stencil was
+    # INVERTed (0 -> 255, 1 -> 254), and (s & 254) == 254 draws blue there
+    want[right & (stencil != 2)] = [0.2, 0.3, 1, 1]
+    assert np.abs(codes(img) - codes(want)).max() <= 1
+
+
+_CUBE_CORNERS = {(0, 1): [1, 0.2, 0.2], (0, -1): [0.2, 1, 1], (1, 1): [0.2, 1, 0.2],
+                 (1, -1): [1, 0.2, 1], (2, 1): [0.2, 0.3, 1], (2, -1): [1, 1, 0.2]}
+
+
+def _cube_dirs(size: int) -> np.ndarray:
+    """Texel-centre directions of each face in D3D11's cube layout (+X, -X, +Y, -Y, +Z, -Z;
+    u right, v down)."""
+    c = (np.arange(size) + 0.5) / size * 2 - 1
+    sc, tc = np.meshgrid(c, c)
+    one = np.ones_like(sc)
+    return np.stack([np.stack(d, -1) for d in (
+        (one, -tc, -sc), (-one, -tc, sc), (sc, one, tc), (sc, -one, -tc), (sc, -tc, one),
+        (-sc, -tc, -one))])
+
+
+def _octahedron(d: np.ndarray) -> np.ndarray:
+    """The octahedron's colour (RGBA, alpha 0) seen along directions ``d`` (..., 3)."""
+    w = np.abs(d) / np.abs(d).sum(-1, keepdims=True)
+    out = np.zeros(d.shape[:-1] + (4,))
+    for axis in range(3):
+        for sign in (1, -1):
+            on = np.sign(d[..., axis]) == sign
+            out[..., :3] += np.where(on[..., None], w[..., axis, None], 0) * \
+                np.asarray(_CUBE_CORNERS[(axis, sign)])
+    return out
+
+
+@check
+def cube_target(scene, res) -> None:
+    # every face texel sees the octahedron |x|+|y|+|z| = 2 along its direction; perspective-
+    # correct interpolation gives the corner colours weighted by |p_i| / 2 there
+    want = _octahedron(_cube_dirs(32)) * (0.6 + 0.08 * np.arange(6))[:, None, None, None]
+    want[..., 3] = 1
+    cube = res.outputs["cube"]
+    assert cube.shape == (6, 32, 32, 4)
+    assert np.abs(codes(cube) - codes(want)).max() <= 1
+    # the unwrapped view at pixel (0, 24): longitude 0.5/96 turns, latitude 24.5/48 of pi from
+    # +y, sampled from the +X face (shading 0.6); bilinear between texels: 2 steps
+    phi, theta = 0.5 / 96 * 2 * np.pi, 24.5 / 48 * np.pi
+    d = np.array([np.sin(theta) * np.cos(phi), np.cos(theta), np.sin(theta) * np.sin(phi)])
+    expect(res.targets[0], 0, 24, [*(0.6 * _octahedron(d)[:3]), 1], tol=2)
+
+
+@check
+def shadow_pcf(scene, res) -> None:
+    import json
+
+    data = json.loads((SCENES / "shadow_pcf.json").read_text())
+    light_vp, camera_vp = (np.array(e["matrix"]) for e in data["cbuffers"]["b0"][:2])
+
+    def pixel(p):
+        c = np.append(p, 1.0) @ camera_vp
+        return int((c[0] / c[3] + 1) / 2 * 96), int((1 - c[1] / c[3]) / 2 * 72)
+
+    img = res.targets[0]
+    expect(img, 0, 0, [0.1, 0.1, 0.15, 1])
+    floor = np.array([0.8, 0.8, 0.75])
+    # the tilted tile's centre (0.3, 1.2, 0.2) casts along the light direction (2.5, -4, 1.5)
+    # onto the floor at (1.05, 0, 0.65): fully shadowed (0.35 of the colour)
+    expect(img, *pixel([1.05, 0.0, 0.65]), [*(0.35 * floor), 1], tol=2)
+    # the floor in front, nothing between it and the light: fully lit
+    expect(img, *pixel([-1.5, 0.0, -2.0]), [*floor, 1], tol=2)
+    shadow = res.outputs["shadow"]
+    assert shadow.shape == (1, 64, 64, 2) and shadow[..., 0].min() < shadow[..., 0].max() <= 1
+
+
+@check
+def compute_uav(scene, res) -> None:
+    y, x = np.mgrid[0:48, 0:64]
+    term = (x * 3 + y * 5) & 15
+    sums = term.reshape(6, 8, 8, 8).sum(axis=(1, 3))             # per 8x8 group
+    group_sum = np.repeat(np.repeat(sums, 8, 0), 8, 1)
+    checker = np.where(((x // 8 + y // 8) & 1) == 1, 1.0, 0.25)
+    want = np.stack([(x & 7) / 7, (y & 15) / 15, group_sum / 960, checker], -1)
+    np.testing.assert_allclose(res.outputs["image"][0], want, atol=1e-6)
+    shown = np.concatenate([want[..., :3] * want[..., 3:], np.ones((48, 64, 1))], -1)
+    assert np.abs(codes(res.targets[0]) - codes(shown)).max() <= 1
+
+
+@check
+def oit_linked_list(scene, res) -> None:
+    # the three quads (pixel rectangles, depth, colour) as the fill pass stores them:
+    # colours truncated to 8 bits by packColor
+    quads = [((6, 8, 40, 40), 0.5, [0.99, 0.1, 0.1, 0.5]), ((22, 4, 58, 30), 0.3, [0.1, 0.3, 0.99, 0.65]),
+             ((16, 20, 50, 58), 0.7, [0.1, 0.99, 0.21, 0.45])]
+    ys, xs = np.mgrid[0:64, 0:64] + 0.5
+    color = np.zeros((64, 64, 3))
+    alpha = np.ones((64, 64, 1))
+    any_frag = np.zeros((64, 64), bool)
+    for (x0, y0, x1, y1), _z, c in sorted(quads, key=lambda q: -q[1]):     # far to near
+        inside = (xs > x0) & (xs < x1) & (ys > y0) & (ys < y1)
+        c8 = np.floor(np.float32(c) * np.float32(255)) / 255
+        a = np.where(inside[..., None], c8[3], 0.0)
+        alpha *= 1 - a
+        color = color * (1 - a) + c8[:3] * a
+        any_frag |= inside
+    clear = np.array([0.2, 0.2, 0.2])
+    # colour ONE / SRC_ALPHA over the clear colour; alpha ONE / ZERO: the lists' transmittance
+    want = np.where(any_frag[..., None], np.concatenate([color + clear * alpha, alpha], -1),
+                    np.append(clear, 1.0))
+    assert np.abs(codes(res.targets[0]) - codes(want)).max() <= 1
+
+
 # --------------------------------------------------------------------------------------------
 
 

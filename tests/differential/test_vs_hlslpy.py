@@ -58,7 +58,33 @@ ALLOWED: dict[str, int] = {
     # checker edges of the receding floor (1407 pixels measured).  texture_mips_minify checks
     # mip selection exactly instead, at an LOD where no such approximation shows.
     "texture_mips_floor": 1700,     # <= 14% of 12288
+    # Part 2 (geometry shaders, stencil, layered targets, comparison sampling, UAVs, compute).
+    "gs_thick_lines": 0,
+    "gs_point_sprites": 0,
+    "stencil_mask": 0,
+    "cube_target": 0,
+    # The shadow map's depths differ by up to 1.5e-4 (see DEPTH_TOLERANCE); where a comparison
+    # tap lands on such a texel at a shadow edge it flips, one of 9 taps of 65% light: 15 steps
+    # (2 pixels measured).
+    "shadow_pcf": 4,
+    "compute_uav": 0,
+    "oit_linked_list": 0,
 }
+
+# Differing texels allowed per output resource ("scene.resource"), with the same metric for
+# colour formats, exact equality for UINT formats and structured buffers, and for depth
+# textures a difference above DEPTH_TOLERANCE (or any stencil difference).
+OUTPUTS_ALLOWED: dict[str, int] = {
+    "cube_target.cube": 0,
+    "shadow_pcf.shadow": 0,
+    "compute_uav.image": 0,
+}
+# Depth: hlslpy sets up the depth plane over the snapped (16.8 fixed-point) vertex positions, as
+# D3D11.3 3.4.1 requires; lavapipe's plane is closer to the unsnapped one (on the floor of
+# shadow_pcf: exact 0.6488135, lavapipe 0.6488144, hlslpy 0.6488184). The difference is at most
+# the depth slope times the snapping error (1/512 pixel): 1.5e-4 on the steepest surface, 2^-12
+# allows it.
+DEPTH_TOLERANCE = 2.0 ** -12
 
 
 def _pipeline_render():
@@ -101,6 +127,24 @@ def differing(a: np.ndarray, b: np.ndarray, scene: Scene, k: int) -> np.ndarray:
 
 def test_every_scene_has_a_budget() -> None:
     assert sorted(ALLOWED) == sorted(p.stem for p in SCENE_FILES)
+    outputs = [f"{p.stem}.{name}" for p in SCENE_FILES for name in load(p).outputs]
+    assert sorted(OUTPUTS_ALLOWED) == sorted(outputs)
+
+
+def differing_output(a: np.ndarray, b: np.ndarray, scene: Scene, name: str) -> np.ndarray:
+    """Mask of differing texels (elements) of an output resource, see OUTPUTS_ALLOWED."""
+    r = scene.resources[name]
+    if r.kind == "structured_buffer" or r.format.dxgi_name.endswith("_UINT"):
+        return np.any(a != b, axis=-1)
+    if r.is_depth:
+        return (np.abs(a[..., 0].astype(np.float64) - b[..., 0]) > DEPTH_TOLERANCE) | \
+            (a[..., 1] != b[..., 1])
+    if r.format.dxgi_name.endswith("_FLOAT"):
+        diff = np.abs(np.asarray(a, np.float64) - np.asarray(b, np.float64)) * 255
+    else:
+        srgb = r.format.dxgi_name.endswith("_SRGB")
+        diff = np.abs(steps(a, srgb) - steps(b, srgb))
+    return np.any(diff > 1, axis=-1)
 
 
 @pytest.mark.parametrize("path", SCENE_FILES, ids=[p.stem for p in SCENE_FILES])
@@ -108,12 +152,22 @@ def test_hlslpy_matches_lavapipe(lavapipe, path: Path) -> None:
     render_with_pipeline = _pipeline_render()
     scene = load(path)
     try:
-        ours = _targets(render_with_pipeline(scene))
+        ours_result = render_with_pipeline(scene)
+        ours = _targets(ours_result)
     except PipelineError as exc:
         if "not supported yet" in str(exc):        # e.g. wireframe fill: flips once it lands
             pytest.xfail(f"hlslpy: {exc}")
         raise
-    ref = lavapipe.render_result(scene).targets
+    ref_result = lavapipe.render_result(scene)
+    ref = ref_result.targets
+    for name in scene.outputs:
+        mine, theirs = ours_result.outputs[name], ref_result.outputs[name]
+        assert mine.shape == theirs.shape, f"{name}: shape {mine.shape} != {theirs.shape}"
+        bad = differing_output(mine, theirs, scene, name)
+        key = f"{path.stem}.{name}"
+        assert int(bad.sum()) <= OUTPUTS_ALLOWED[key], (
+            f"output {name}: {int(bad.sum())} texels differ (allowed {OUTPUTS_ALLOWED[key]}); "
+            f"first (slice, y, x): {np.argwhere(bad)[:5].tolist()}")
     assert len(ours) >= 1
     for k, (a, b) in enumerate(zip(ours, ref, strict=False)):
         assert a.shape == b.shape, f"target {k}: shape {a.shape} != {b.shape}"

@@ -43,7 +43,7 @@ import shutil
 import struct
 import subprocess
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -62,7 +62,7 @@ from hlslpy.pipeline.states import (
     SamplerDesc,
     TextureAddressMode,
 )
-from hlslpy.scene import DrawSpec, Scene, ShaderSpec
+from hlslpy.scene import DispatchSpec, DrawSpec, Scene, ShaderSpec
 
 __all__ = ["INSTALL_HINT", "LavapipeError", "RenderResult", "compile_hlsl", "missing",
            "render", "render_result"]
@@ -73,6 +73,8 @@ INSTALL_HINT = ("apt-get install glslang-tools mesa-vulkan-drivers libvulkan1 &&
 _LVP_ICD = Path("/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")
 _TEXTURE_SHIFT = 16
 _SAMPLER_SHIFT = 160
+_UAV_SHIFT = 200
+_COUNTER_SHIFT = 300
 
 
 class LavapipeError(RuntimeError):
@@ -82,10 +84,12 @@ class LavapipeError(RuntimeError):
 @dataclass(frozen=True)
 class RenderResult:
     """What a scene leaves behind: each render target as float32 (H, W, 4), decoded from its
-    format the way a shader would read it, and the depth buffer as float32 (H, W) (or None)."""
+    format the way a shader would read it, the depth buffer as float32 (H, W) (or None), and
+    each of the scene's outputs shaped as hlslpy.scene.read_output shapes it."""
 
     targets: tuple[np.ndarray, ...]
     depth: np.ndarray | None
+    outputs: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 # --------------------------------------------------------------------------------------------
@@ -120,7 +124,7 @@ def compile_hlsl(shader: ShaderSpec, defines: tuple[tuple[str, str], ...] = ()) 
 @cache
 def _compile(source: str, entry: str, stage: str, defines: tuple[tuple[str, str], ...],
              include_dir: str) -> bytes:
-    vk_stage = {"vs": "vert", "ps": "frag", "gs": "geom"}[stage]
+    vk_stage = {"vs": "vert", "ps": "frag", "gs": "geom", "cs": "comp"}[stage]
     with tempfile.TemporaryDirectory(prefix="hlslpy-vkref-") as tmp:
         src = Path(tmp) / f"shader.{vk_stage}.hlsl"
         src.write_text(source, encoding="utf-8")
@@ -128,7 +132,7 @@ def _compile(source: str, entry: str, stage: str, defines: tuple[tuple[str, str]
         cmd = ["glslangValidator", "-D", "-V", "-e", entry, "-S", vk_stage, "--hlsl-offsets",
                "--hlsl-dx-position-w", "--hlsl-iomap", "--auto-map-bindings",
                "-fhlsl_functionality1", "--stb", str(_TEXTURE_SHIFT), "--ssb",
-               str(_SAMPLER_SHIFT), "-o", str(out)]
+               str(_SAMPLER_SHIFT), "--suavb", str(_UAV_SHIFT), "-o", str(out)]
         if include_dir:
             cmd.append(f"-I{include_dir}")
         cmd += [f"-D{name}={value}" for name, value in defines]
@@ -147,7 +151,9 @@ _OP_NAME, _OP_EXTENSION, _OP_ENTRY_POINT = 5, 10, 15
 _OP_TYPE_IMAGE, _OP_TYPE_SAMPLER, _OP_TYPE_ARRAY, _OP_TYPE_POINTER = 25, 26, 28, 32
 _OP_VARIABLE, _OP_DECORATE, _OP_DECORATE_STRING = 59, 71, 5632
 _DEC_BUILTIN, _DEC_LOCATION, _DEC_BINDING, _DEC_SET, _DEC_SEMANTIC = 11, 30, 33, 34, 5635
+_DEC_BUFFER_BLOCK = 3
 _SC_UNIFORM_CONSTANT, _SC_INPUT, _SC_UNIFORM, _SC_OUTPUT = 0, 1, 2, 3
+_SC_STORAGE_BUFFER = 12
 
 
 def _string(words: list[int]) -> str:
@@ -186,6 +192,9 @@ def _reflect(spirv: bytes) -> _Module:
     semantic: dict[int, str] = {}
     builtin: set[int] = set()
     binding: dict[int, int] = {}
+    binding_word: dict[int, int] = {}
+    names: dict[int, str] = {}
+    buffer_blocks: set[int] = set()
     var_class: dict[int, tuple[int, int]] = {}        # var id -> (storage class, pointer type)
     pointee: dict[int, int] = {}
     kinds: dict[int, str] = {}
@@ -197,6 +206,8 @@ def _reflect(spirv: bytes) -> _Module:
         drop = False
         if op == _OP_ENTRY_POINT:
             entry = _string(ins[3:])
+        elif op == _OP_NAME:
+            names[ins[1]] = _string(ins[2:])
         elif op == _OP_EXTENSION and _string(ins[1:]) == "SPV_GOOGLE_hlsl_functionality1":
             drop = True
         elif op == _OP_DECORATE:
@@ -207,6 +218,9 @@ def _reflect(spirv: bytes) -> _Module:
                 builtin.add(target)
             elif dec == _DEC_BINDING:
                 binding[target] = ins[3]
+                binding_word[target] = i + 3
+            elif dec == _DEC_BUFFER_BLOCK:
+                buffer_blocks.add(target)
         elif op == _OP_DECORATE_STRING:
             if ins[2] == _DEC_SEMANTIC:
                 semantic[ins[1]] = _string(ins[3:])
@@ -235,15 +249,29 @@ def _reflect(spirv: bytes) -> _Module:
     inputs: dict[tuple[str, int], int] = {}
     outputs: dict[tuple[str, int], int] = {}
     resources: dict[int, int] = {}
+    by_name = {names.get(v): b for v, b in binding.items()}
     for var, (sc, ptr) in var_class.items():
         if sc in (_SC_INPUT, _SC_OUTPUT) and var in loc_word and var not in builtin:
             key = _split_semantic(semantic.get(var, f"__LOCATION{words[loc_word[var]]}"))
             (inputs if sc == _SC_INPUT else outputs)[key] = remap[loc_word[var]]
-        elif sc in (_SC_UNIFORM, _SC_UNIFORM_CONSTANT) and var in binding:
+        elif sc in (_SC_UNIFORM, _SC_UNIFORM_CONSTANT, _SC_STORAGE_BUFFER) and var in binding:
             t = pointee.get(ptr, 0)
             t = array_of.get(t, t)
-            kind = "uniform_buffer" if sc == _SC_UNIFORM else kinds.get(t, "")
-            resources[binding[var]] = _descriptor_type(kind)
+            if sc == _SC_STORAGE_BUFFER or (sc == _SC_UNIFORM and t in buffer_blocks):
+                kind = "storage_buffer"
+            else:
+                kind = "uniform_buffer" if sc == _SC_UNIFORM else kinds.get(t, "")
+            b = binding[var]
+            name = names.get(var, "")
+            if name.endswith("@count"):
+                # glslang's hidden counter of an RW/Append/ConsumeStructuredBuffer gets an
+                # automatic binding; move it to _COUNTER_SHIFT + the buffer's u# register
+                owner = by_name.get(name.removesuffix("@count"))
+                if owner is None:
+                    raise LavapipeError(f"counter {name} without its buffer")
+                b = _COUNTER_SHIFT + owner - _UAV_SHIFT
+                new_words[remap[binding_word[var]]] = b
+            resources[b] = _descriptor_type(kind)
     return _Module(new_words, entry, inputs, outputs, resources)
 
 
@@ -251,10 +279,13 @@ def _descriptor_type(kind: str) -> int:
     vk = _vk()
     table = {"uniform_buffer": vk.VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
              "sampled_image": vk.VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
-             "sampler": vk.VK_DESCRIPTOR_TYPE_SAMPLER}
+             "sampler": vk.VK_DESCRIPTOR_TYPE_SAMPLER,
+             "storage_image": vk.VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+             "storage_buffer": vk.VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}
     if kind not in table:
         raise LavapipeError(f"shader resource kind {kind or 'unknown'!r} is not supported by the "
-                            "reference (cbuffers, Texture2D and samplers are)")
+                            "reference (cbuffers, textures, samplers, RW textures and "
+                            "structured buffers are)")
     return table[kind]
 
 
@@ -463,12 +494,14 @@ class _Frame:
         vk.vkUnmapMemory(self.dev.device, mem)
         return out
 
-    def image(self, w: int, h: int, fmt: int, usage: int, levels: int = 1) -> Any:
+    def image(self, w: int, h: int, fmt: int, usage: int, levels: int = 1, layers: int = 1,
+              cube: bool = False) -> Any:
         vk = self.vk
         d = self.dev.device
         img = self.own(vk.vkDestroyImage, vk.vkCreateImage(d, vk.VkImageCreateInfo(
+            flags=vk.VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT if cube else 0,
             imageType=vk.VK_IMAGE_TYPE_2D, format=fmt, extent=vk.VkExtent3D(w, h, 1),
-            mipLevels=levels, arrayLayers=1, samples=vk.VK_SAMPLE_COUNT_1_BIT,
+            mipLevels=levels, arrayLayers=layers, samples=vk.VK_SAMPLE_COUNT_1_BIT,
             tiling=vk.VK_IMAGE_TILING_OPTIMAL, usage=usage,
             sharingMode=vk.VK_SHARING_MODE_EXCLUSIVE,
             initialLayout=vk.VK_IMAGE_LAYOUT_UNDEFINED), None))
@@ -476,14 +509,15 @@ class _Frame:
         vk.vkBindImageMemory(d, img, mem, 0)
         return img
 
-    def view(self, img: Any, fmt: int, aspect: int, levels: int = 1) -> Any:
+    def view(self, img: Any, fmt: int, aspect: int, levels: int = 1, first_layer: int = 0,
+             layers: int = 1, view_type: int | None = None) -> Any:
         vk = self.vk
         return self.own(vk.vkDestroyImageView, vk.vkCreateImageView(
             self.dev.device, vk.VkImageViewCreateInfo(
-                image=img, viewType=vk.VK_IMAGE_VIEW_TYPE_2D, format=fmt,
-                subresourceRange=vk.VkImageSubresourceRange(
-                    aspectMask=aspect, baseMipLevel=0, levelCount=levels, baseArrayLayer=0,
-                    layerCount=1)), None))
+                image=img, viewType=vk.VK_IMAGE_VIEW_TYPE_2D if view_type is None else view_type,
+                format=fmt, subresourceRange=vk.VkImageSubresourceRange(
+                    aspectMask=aspect, baseMipLevel=0, levelCount=levels,
+                    baseArrayLayer=first_layer, layerCount=layers)), None))
 
 
 def _barrier(vk: Any, cmd: Any, img: Any, aspect: int, levels: int, old: int, new: int,
@@ -502,7 +536,7 @@ def render(scene: Scene) -> np.ndarray:
 
 
 def render_result(scene: Scene) -> RenderResult:
-    """Every render target and the depth buffer after all draws of the scene."""
+    """Every render target, the depth buffer and the scene's outputs after all its steps."""
     dev = _device()
     frame = _Frame(dev)
     try:
@@ -511,74 +545,184 @@ def render_result(scene: Scene) -> RenderResult:
         frame.close()
 
 
+def _full_barrier(vk: Any, cmd: Any) -> None:
+    """Every earlier write visible to every later access: the scene's steps run in order, as
+    D3D11's immediate context makes them appear to."""
+    mb = vk.VkMemoryBarrier(srcAccessMask=vk.VK_ACCESS_MEMORY_WRITE_BIT,
+                            dstAccessMask=vk.VK_ACCESS_MEMORY_READ_BIT | vk.VK_ACCESS_MEMORY_WRITE_BIT)
+    vk.vkCmdPipelineBarrier(cmd, vk.VK_PIPELINE_STAGE_ALL_COMMANDS_BIT,
+                            vk.VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 1, [mb], 0, None, 0, None)
+
+
+@dataclass
+class _Image:
+    """A frame target or a scene texture resource, kept in VK_IMAGE_LAYOUT_GENERAL."""
+
+    img: Any
+    fmt: Format
+    vk_format: int
+    aspect: int
+    width: int
+    height: int
+    layers: int
+    cube: bool
+
+
+@dataclass
+class _Buffer:
+    """A scene structured buffer (host-visible) and its hidden counter."""
+
+    buf: Any
+    mem: Any
+    size: int
+    counter: Any
+    counter_mem: Any
+
+
+class _Resources:
+    """The frame's images and buffers by name: "@target0".., "@depth" and the scene's
+    resources; views made once."""
+
+    def __init__(self, f: _Frame, cmd: Any, scene: Scene) -> None:
+        vk = f.vk
+        self.f, self.images, self.buffers = f, {}, {}
+        self.views: dict[tuple[Any, ...], Any] = {}
+        transfer = vk.VK_IMAGE_USAGE_TRANSFER_SRC_BIT | vk.VK_IMAGE_USAGE_TRANSFER_DST_BIT
+        for k, rt in enumerate(scene.render_targets):
+            self._image(cmd, f"@target{k}", rt.format, rt.width, rt.height, 1, False,
+                        vk.VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | transfer, rt.clear)
+        db = scene.depth_buffer
+        if db is not None:
+            self._image(cmd, "@depth", db.format, scene.width, scene.height, 1, False,
+                        vk.VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | transfer,
+                        (db.clear, db.clear_stencil))
+        usage_bits = {"render_target": vk.VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT,
+                      "depth_stencil": vk.VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                      "shader_resource": vk.VK_IMAGE_USAGE_SAMPLED_BIT,
+                      "unordered_access": vk.VK_IMAGE_USAGE_STORAGE_BIT}
+        for name, r in scene.resources.items():
+            if r.kind == "structured_buffer":
+                usage = (vk.VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | vk.VK_BUFFER_USAGE_TRANSFER_SRC_BIT
+                         | vk.VK_BUFFER_USAGE_TRANSFER_DST_BIT)
+                buf, mem = f.buffer(r.stride * r.count, usage, r.initial_slice())
+                cbuf, cmem = f.buffer(16, usage, bytes(16))
+                self.buffers[name] = _Buffer(buf, mem, r.stride * r.count, cbuf, cmem)
+                continue
+            usage = transfer
+            for use in r.bind:
+                usage |= usage_bits[use]
+            self._image(cmd, name, r.format, r.width, r.height, r.array_size, r.cube, usage,
+                        r.clear)
+        _full_barrier(vk, cmd)
+
+    def _image(self, cmd: Any, name: str, fmt: Format, w: int, h: int, layers: int, cube: bool,
+               usage: int, clear: Any) -> None:
+        """Create, move to GENERAL and clear (vkCmdClear*Image: the same values D3D11's
+        initial data / Clear*View give, UNORM rounding within the comparisons' +-1)."""
+        f, vk = self.f, self.f.vk
+        vf = _vk_format(fmt)
+        depth = fmt in (Format.D32_FLOAT, Format.D16_UNORM, Format.D24_UNORM_S8_UINT)
+        aspect = vk.VK_IMAGE_ASPECT_DEPTH_BIT if depth else vk.VK_IMAGE_ASPECT_COLOR_BIT
+        if fmt is Format.D24_UNORM_S8_UINT:
+            aspect |= vk.VK_IMAGE_ASPECT_STENCIL_BIT
+        img = f.image(w, h, vf, usage, 1, layers, cube)
+        rng = vk.VkImageSubresourceRange(aspectMask=aspect, baseMipLevel=0, levelCount=1,
+                                         baseArrayLayer=0, layerCount=layers)
+        b = vk.VkImageMemoryBarrier(
+            srcAccessMask=0, dstAccessMask=vk.VK_ACCESS_TRANSFER_WRITE_BIT,
+            oldLayout=vk.VK_IMAGE_LAYOUT_UNDEFINED, newLayout=vk.VK_IMAGE_LAYOUT_GENERAL,
+            srcQueueFamilyIndex=vk.VK_QUEUE_FAMILY_IGNORED,
+            dstQueueFamilyIndex=vk.VK_QUEUE_FAMILY_IGNORED, image=img, subresourceRange=rng)
+        vk.vkCmdPipelineBarrier(cmd, vk.VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
+                                vk.VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, None, 0, None, 1, [b])
+        if depth:
+            vk.vkCmdClearDepthStencilImage(cmd, img, vk.VK_IMAGE_LAYOUT_GENERAL,
+                                           vk.VkClearDepthStencilValue(float(clear[0]), int(clear[1])),
+                                           1, [rng])
+        else:
+            if fmt.dxgi_name.endswith("_UINT"):
+                value = vk.VkClearColorValue(uint32=[int(c) for c in clear])
+            else:
+                value = vk.VkClearColorValue(float32=[float(c) for c in clear])
+            vk.vkCmdClearColorImage(cmd, img, vk.VK_IMAGE_LAYOUT_GENERAL, value, 1, [rng])
+        self.images[name] = _Image(img, fmt, vf, aspect, w, h, layers, cube)
+
+    def view(self, name: str, first: int = 0, count: int = 1, dimension: str = "TEXTURE2D",
+             sampled: bool = False) -> Any:
+        """An image view; a sampled depth texture is viewed through its depth aspect."""
+        key = (name, first, count, dimension, sampled)
+        if key not in self.views:
+            vk = self.f.vk
+            im = self.images[name]
+            aspect = im.aspect
+            if sampled and aspect & vk.VK_IMAGE_ASPECT_DEPTH_BIT:
+                aspect = vk.VK_IMAGE_ASPECT_DEPTH_BIT
+            vt = {"TEXTURE2D": vk.VK_IMAGE_VIEW_TYPE_2D,
+                  "TEXTURE2DARRAY": vk.VK_IMAGE_VIEW_TYPE_2D_ARRAY,
+                  "TEXTURECUBE": vk.VK_IMAGE_VIEW_TYPE_CUBE}[dimension]
+            self.views[key] = self.f.view(im.img, im.vk_format, aspect, 1, first, count, vt)
+        return self.views[key]
+
+
 def _render(f: _Frame, scene: Scene) -> RenderResult:
     vk = f.vk
     d = f.dev.device
-    W, H = scene.width, scene.height
     cmd = vk.vkAllocateCommandBuffers(d, vk.VkCommandBufferAllocateInfo(
         commandPool=f.dev.pool, level=vk.VK_COMMAND_BUFFER_LEVEL_PRIMARY, commandBufferCount=1))[0]
     vk.vkBeginCommandBuffer(cmd, vk.VkCommandBufferBeginInfo(
         flags=vk.VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT))
+    res = _Resources(f, cmd, scene)
 
-    # targets
-    color_aspect = vk.VK_IMAGE_ASPECT_COLOR_BIT
-    targets = []
-    for rt in scene.render_targets:
-        fmt = _vk_format(rt.format)
-        img = f.image(W, H, fmt, vk.VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT
-                      | vk.VK_IMAGE_USAGE_TRANSFER_SRC_BIT)
-        targets.append((rt, fmt, img, f.view(img, fmt, color_aspect)))
-    depth = None
-    if scene.depth_buffer is not None:
-        dfmt = _vk_format(scene.depth_buffer.format)
-        aspect = vk.VK_IMAGE_ASPECT_DEPTH_BIT
-        if scene.depth_buffer.format is Format.D24_UNORM_S8_UINT:
-            aspect |= vk.VK_IMAGE_ASPECT_STENCIL_BIT
-        img = f.image(W, H, dfmt, vk.VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT
-                      | vk.VK_IMAGE_USAGE_TRANSFER_SRC_BIT)
-        depth = (dfmt, img, f.view(img, dfmt, aspect), aspect)
-
-    render_pass = _render_pass(f, targets, depth)
-    views = [t[3] for t in targets] + ([depth[2]] if depth else [])
-    framebuffer = f.own(vk.vkDestroyFramebuffer, vk.vkCreateFramebuffer(d, vk.VkFramebufferCreateInfo(
-        renderPass=render_pass, pAttachments=views, width=W, height=H, layers=1), None))
-
-    # per-draw resources (uploads are recorded before the render pass begins)
-    prepared = [_prepare_draw(f, cmd, scene, draw, render_pass, len(targets), i)
-                for i, draw in enumerate(scene.draws)]
-
-    clears = [vk.VkClearValue(color=vk.VkClearColorValue(float32=list(rt.clear)))
-              for rt, *_ in targets]
-    if depth is not None:
-        clears.append(vk.VkClearValue(depthStencil=vk.VkClearDepthStencilValue(
-            depth=scene.depth_buffer.clear, stencil=0)))
-    vk.vkCmdBeginRenderPass(cmd, vk.VkRenderPassBeginInfo(
-        renderPass=render_pass, framebuffer=framebuffer,
-        renderArea=vk.VkRect2D(vk.VkOffset2D(0, 0), vk.VkExtent2D(W, H)),
-        pClearValues=clears), vk.VK_SUBPASS_CONTENTS_INLINE)
-    for draw, p in zip(scene.draws, prepared, strict=True):
-        _record_draw(vk, cmd, draw, p)
-    vk.vkCmdEndRenderPass(cmd)
+    for number, step in enumerate(scene.draws):
+        for u in step.uavs.values():
+            if u.initial_count != -1:            # pUAVInitialCounts
+                vk.vkCmdFillBuffer(cmd, res.buffers[u.view.resource].counter, 0, 4,
+                                   u.initial_count)
+        if isinstance(step, DispatchSpec):
+            _dispatch(f, cmd, step, res, number)
+        else:
+            _draw(f, cmd, scene, step, res, number)
+        _full_barrier(vk, cmd)
 
     # read back
     readbacks = []
-    for rt, _fmt, img, _view in targets:
-        size = W * H * {Format.R16G16B16A16_FLOAT: 8, Format.R32G32B32A32_FLOAT: 16}.get(rt.format, 4)
-        buf, mem = f.buffer(size, vk.VK_BUFFER_USAGE_TRANSFER_DST_BIT)
-        vk.vkCmdCopyImageToBuffer(cmd, img, vk.VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf, 1, [
-            vk.VkBufferImageCopy(0, 0, 0, vk.VkImageSubresourceLayers(color_aspect, 0, 0, 1),
-                                 vk.VkOffset3D(0, 0, 0), vk.VkExtent3D(W, H, 1))])
-        readbacks.append((rt, mem, size))
+    color = vk.VK_IMAGE_ASPECT_COLOR_BIT
+
+    def copy(im: _Image, aspect: int, texel_bytes: int) -> list[tuple[Any, int]]:
+        out = []
+        for layer in range(im.layers):
+            size = im.width * im.height * texel_bytes
+            buf, mem = f.buffer(size, vk.VK_BUFFER_USAGE_TRANSFER_DST_BIT)
+            vk.vkCmdCopyImageToBuffer(cmd, im.img, vk.VK_IMAGE_LAYOUT_GENERAL, buf, 1, [
+                vk.VkBufferImageCopy(0, 0, 0, vk.VkImageSubresourceLayers(aspect, 0, layer, 1),
+                                     vk.VkOffset3D(0, 0, 0), vk.VkExtent3D(im.width, im.height, 1))])
+            out.append((mem, size))
+        return out
+
+    def texel_bytes(fmt: Format) -> int:
+        from hlslpy.pipeline.formats import format_info
+        return format_info(fmt).bytes_per_element
+
+    for k, rt in enumerate(scene.render_targets):
+        readbacks.append(copy(res.images[f"@target{k}"], color, texel_bytes(rt.format))[0])
     depth_readback = None
-    if depth is not None:
-        dformat = scene.depth_buffer.format
-        size = W * H * (2 if dformat is Format.D16_UNORM else 4)
-        buf, mem = f.buffer(size, vk.VK_BUFFER_USAGE_TRANSFER_DST_BIT)
-        vk.vkCmdCopyImageToBuffer(cmd, depth[1], vk.VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf, 1, [
-            vk.VkBufferImageCopy(0, 0, 0, vk.VkImageSubresourceLayers(
-                vk.VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1), vk.VkOffset3D(0, 0, 0),
-                vk.VkExtent3D(W, H, 1))])
-        depth_readback = (dformat, mem, size)
+    if scene.depth_buffer is not None:
+        im = res.images["@depth"]
+        depth_readback = copy(im, vk.VK_IMAGE_ASPECT_DEPTH_BIT,
+                              2 if im.fmt is Format.D16_UNORM else 4)[0]
+    output_readbacks = {}
+    for name in scene.outputs:
+        r = scene.resources[name]
+        if r.kind == "structured_buffer":
+            continue
+        im = res.images[name]
+        if r.is_depth:
+            planes = copy(im, vk.VK_IMAGE_ASPECT_DEPTH_BIT, 2 if im.fmt is Format.D16_UNORM else 4)
+            sten = (copy(im, vk.VK_IMAGE_ASPECT_STENCIL_BIT, 1)
+                    if im.fmt is Format.D24_UNORM_S8_UINT else None)
+            output_readbacks[name] = (planes, sten)
+        else:
+            output_readbacks[name] = (copy(im, color, texel_bytes(im.fmt)), None)
     vk.vkEndCommandBuffer(cmd)
 
     fence = f.own(vk.vkDestroyFence, vk.vkCreateFence(d, vk.VkFenceCreateInfo(), None))
@@ -586,58 +730,124 @@ def _render(f: _Frame, scene: Scene) -> RenderResult:
     vk.vkWaitForFences(d, 1, [fence], vk.VK_TRUE, 60 * 10**9)
     vk.vkFreeCommandBuffers(d, f.dev.pool, 1, [cmd])
 
+    H, W = scene.height, scene.width
     images = tuple(_decode_target(rt.format, f.read(mem, size), H, W)
-                   for rt, mem, size in readbacks)
+                   for rt, (mem, size) in zip(scene.render_targets, readbacks, strict=True))
     depth_image = None
     if depth_readback is not None:
-        dformat, mem, size = depth_readback
-        raw = f.read(mem, size)
-        if dformat is Format.D16_UNORM:
-            depth_image = (raw.view("<u2").astype(np.float64) / 65535).astype(np.float32)
-        elif dformat is Format.D24_UNORM_S8_UINT:
-            depth_image = ((raw.view("<u4") & 0xFFFFFF) / 16777215.0).astype(np.float32)
+        mem, size = depth_readback
+        depth_image = _decode_depth(scene.depth_buffer.format, f.read(mem, size)).reshape(H, W)
+    outputs = {}
+    for name in scene.outputs:
+        r = scene.resources[name]
+        if r.kind == "structured_buffer":
+            b = res.buffers[name]
+            outputs[name] = f.read(b.mem, b.size).view("<u4").reshape(r.count, r.stride // 4).copy()
+            continue
+        planes, sten = output_readbacks[name]
+        if r.is_depth:
+            layers = []
+            for k, (mem, size) in enumerate(planes):
+                dep = _decode_depth(r.format, f.read(mem, size)).reshape(r.height, r.width)
+                st = (f.read(*sten[k]).astype(np.float32).reshape(r.height, r.width)
+                      if sten is not None else np.zeros_like(dep))
+                layers.append(np.stack([dep, st], axis=-1))
+            outputs[name] = np.stack(layers)
         else:
-            depth_image = raw.view("<f4").copy()
-        depth_image = depth_image.reshape(H, W)
-    return RenderResult(images, depth_image)
+            from hlslpy.pipeline.formats import decode
+            outputs[name] = np.stack([decode(r.format, f.read(mem, size).reshape(r.height, r.width, -1))
+                                      for mem, size in planes])
+    return RenderResult(images, depth_image, outputs)
 
 
-def _render_pass(f: _Frame, targets: list[Any], depth: Any) -> Any:
+def _decode_depth(fmt: Format, raw: np.ndarray) -> np.ndarray:
+    """Vulkan's buffer layout of a depth aspect -> float32 depth."""
+    if fmt is Format.D16_UNORM:
+        return (raw.view("<u2").astype(np.float64) / 65535).astype(np.float32)
+    if fmt is Format.D24_UNORM_S8_UINT:
+        return ((raw.view("<u4") & 0xFFFFFF) / 16777215.0).astype(np.float32)
+    return raw.view("<f4").copy()
+
+
+def _render_pass(f: _Frame, colors: list[_Image], depth: _Image | None) -> Any:
+    """One draw's render pass: every attachment loaded and stored in GENERAL layout."""
     vk = f.vk
+    general = vk.VK_IMAGE_LAYOUT_GENERAL
     attachments = []
-    refs = []
-    for i, (_rt, fmt, _img, _view) in enumerate(targets):
+    for im in colors + ([depth] if depth is not None else []):
         attachments.append(vk.VkAttachmentDescription(
-            format=fmt, samples=vk.VK_SAMPLE_COUNT_1_BIT, loadOp=vk.VK_ATTACHMENT_LOAD_OP_CLEAR,
-            storeOp=vk.VK_ATTACHMENT_STORE_OP_STORE,
-            stencilLoadOp=vk.VK_ATTACHMENT_LOAD_OP_DONT_CARE,
-            stencilStoreOp=vk.VK_ATTACHMENT_STORE_OP_DONT_CARE,
-            initialLayout=vk.VK_IMAGE_LAYOUT_UNDEFINED,
-            finalLayout=vk.VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL))
-        refs.append(vk.VkAttachmentReference(i, vk.VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL))
-    depth_ref = None
-    if depth is not None:
-        attachments.append(vk.VkAttachmentDescription(
-            format=depth[0], samples=vk.VK_SAMPLE_COUNT_1_BIT,
-            loadOp=vk.VK_ATTACHMENT_LOAD_OP_CLEAR, storeOp=vk.VK_ATTACHMENT_STORE_OP_STORE,
-            stencilLoadOp=vk.VK_ATTACHMENT_LOAD_OP_CLEAR,
-            stencilStoreOp=vk.VK_ATTACHMENT_STORE_OP_DONT_CARE,
-            initialLayout=vk.VK_IMAGE_LAYOUT_UNDEFINED,
-            finalLayout=vk.VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL))
-        depth_ref = vk.VkAttachmentReference(len(targets),
-                                             vk.VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL)
+            format=im.vk_format, samples=vk.VK_SAMPLE_COUNT_1_BIT,
+            loadOp=vk.VK_ATTACHMENT_LOAD_OP_LOAD, storeOp=vk.VK_ATTACHMENT_STORE_OP_STORE,
+            stencilLoadOp=vk.VK_ATTACHMENT_LOAD_OP_LOAD,
+            stencilStoreOp=vk.VK_ATTACHMENT_STORE_OP_STORE,
+            initialLayout=general, finalLayout=general))
+    refs = [vk.VkAttachmentReference(i, general) for i in range(len(colors))]
+    depth_ref = vk.VkAttachmentReference(len(colors), general) if depth is not None else None
     subpass = vk.VkSubpassDescription(pipelineBindPoint=vk.VK_PIPELINE_BIND_POINT_GRAPHICS,
-                                      pColorAttachments=refs, pDepthStencilAttachment=depth_ref)
-    deps = [vk.VkSubpassDependency(
-        srcSubpass=0, dstSubpass=vk.VK_SUBPASS_EXTERNAL,
-        srcStageMask=vk.VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT
-        | vk.VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT,
-        dstStageMask=vk.VK_PIPELINE_STAGE_TRANSFER_BIT,
-        srcAccessMask=vk.VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT
-        | vk.VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-        dstAccessMask=vk.VK_ACCESS_TRANSFER_READ_BIT)]
+                                      pColorAttachments=refs or None,
+                                      pDepthStencilAttachment=depth_ref)
     return f.own(vk.vkDestroyRenderPass, vk.vkCreateRenderPass(f.dev.device, vk.VkRenderPassCreateInfo(
-        pAttachments=attachments, pSubpasses=[subpass], pDependencies=deps), None))
+        pAttachments=attachments, pSubpasses=[subpass]), None))
+
+
+def _draw(f: _Frame, cmd: Any, scene: Scene, draw: DrawSpec, res: _Resources, number: int) -> None:
+    """One draw in its own render pass over the views it binds."""
+    vk = f.vk
+    if draw.render_target_views is None:
+        colors = [res.images[f"@target{k}"] for k in range(len(scene.render_targets))]
+        views = [res.view(f"@target{k}") for k in range(len(scene.render_targets))]
+        depth = res.images["@depth"] if draw.frame_depth else None
+        if depth is not None:
+            views.append(res.view("@depth"))
+        layers = 1
+    else:
+        colors = [res.images[v.resource] for v in draw.render_target_views]
+        views = [res.view(v.resource, v.first_slice, v.array_size,
+                          "TEXTURE2D" if v.dimension == "TEXTURE2D" else "TEXTURE2DARRAY")
+                 for v in draw.render_target_views]
+        dv = draw.depth_view
+        depth = res.images[dv.resource] if dv is not None else None
+        if dv is not None:
+            views.append(res.view(dv.resource, dv.first_slice, dv.array_size,
+                                  "TEXTURE2D" if dv.dimension == "TEXTURE2D" else "TEXTURE2DARRAY"))
+        first = (draw.render_target_views + ((dv,) if dv is not None else ()))[0]
+        layers = first.array_size
+    size_of = (colors + [depth])[0]
+    w, h = size_of.width, size_of.height
+    render_pass = _render_pass(f, colors, depth)
+    framebuffer = f.own(vk.vkDestroyFramebuffer, vk.vkCreateFramebuffer(
+        f.dev.device, vk.VkFramebufferCreateInfo(renderPass=render_pass, pAttachments=views,
+                                                 width=w, height=h, layers=layers), None))
+    p = _prepare_draw(f, cmd, draw, render_pass, len(colors), number, (w, h), res)
+    vk.vkCmdBeginRenderPass(cmd, vk.VkRenderPassBeginInfo(
+        renderPass=render_pass, framebuffer=framebuffer,
+        renderArea=vk.VkRect2D(vk.VkOffset2D(0, 0), vk.VkExtent2D(w, h))),
+        vk.VK_SUBPASS_CONTENTS_INLINE)
+    _record_draw(vk, cmd, draw, p)
+    vk.vkCmdEndRenderPass(cmd)
+
+
+def _dispatch(f: _Frame, cmd: Any, step: DispatchSpec, res: _Resources, number: int) -> None:
+    vk = f.vk
+    d = f.dev.device
+    mod = _reflect(compile_hlsl(step.cs, step.defines))
+    code = mod.code()
+    sm = f.own(vk.vkDestroyShaderModule, vk.vkCreateShaderModule(
+        d, vk.VkShaderModuleCreateInfo(codeSize=len(code), pCode=code), None))
+    resources = {b: (t, vk.VK_SHADER_STAGE_COMPUTE_BIT) for b, t in mod.resources.items()}
+    set_layout, layout, dset = _descriptor_set(f, cmd, step, resources, res)
+    # the stage struct is kept alive in a variable: the create info copies it by value, so a
+    # temporary's pName buffer would be freed before the call
+    stage = vk.VkPipelineShaderStageCreateInfo(stage=vk.VK_SHADER_STAGE_COMPUTE_BIT, module=sm,
+                                               pName=mod.entry)
+    info = vk.VkComputePipelineCreateInfo(stage=stage, layout=layout)
+    pipeline = f.own(vk.vkDestroyPipeline,
+                     vk.vkCreateComputePipelines(d, None, 1, [info], None)[0])
+    vk.vkCmdBindPipeline(cmd, vk.VK_PIPELINE_BIND_POINT_COMPUTE, pipeline)
+    if dset is not None:
+        vk.vkCmdBindDescriptorSets(cmd, vk.VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, [dset],
+                                   0, None)
+    vk.vkCmdDispatch(cmd, *step.groups)
 
 
 @dataclass
@@ -649,8 +859,8 @@ class _Prepared:
     index_buffer: Any
 
 
-def _prepare_draw(f: _Frame, cmd: Any, scene: Scene, draw: DrawSpec, render_pass: Any,
-                  n_targets: int, number: int) -> _Prepared:
+def _prepare_draw(f: _Frame, cmd: Any, draw: DrawSpec, render_pass: Any, n_targets: int,
+                  number: int, size: tuple[int, int], res: _Resources) -> _Prepared:
     vk = f.vk
     d = f.dev.device
     what = f"draw {number}"
@@ -712,7 +922,7 @@ def _prepare_draw(f: _Frame, cmd: Any, scene: Scene, draw: DrawSpec, render_pass
         sx0, sy0, sx1, sy1 = draw.scissor
         x0, y0, x1, y1 = max(x0, sx0), max(y0, sy0), min(x1, sx1), min(y1, sy1)
     x0, y0 = max(0, x0), max(0, y0)
-    x1, y1 = min(scene.width, x1), min(scene.height, y1)
+    x1, y1 = min(size[0], x1), min(size[1], y1)
     scissor = vk.VkRect2D(vk.VkOffset2D(x0, y0), vk.VkExtent2D(max(0, x1 - x0), max(0, y1 - y0)))
     viewport_state = vk.VkPipelineViewportStateCreateInfo(pViewports=[viewport],
                                                           pScissors=[scissor])
@@ -739,7 +949,10 @@ def _prepare_draw(f: _Frame, cmd: Any, scene: Scene, draw: DrawSpec, render_pass
         depthTestEnable=vk.VK_TRUE if ds.depth_enable else vk.VK_FALSE,
         depthWriteEnable=vk.VK_TRUE if ds.depth_enable
         and ds.depth_write_mask is DepthWriteMask.ALL else vk.VK_FALSE,
-        depthCompareOp=int(ds.depth_func) - 1, minDepthBounds=0.0, maxDepthBounds=1.0)
+        depthCompareOp=int(ds.depth_func) - 1, minDepthBounds=0.0, maxDepthBounds=1.0,
+        stencilTestEnable=vk.VK_TRUE if ds.stencil_enable else vk.VK_FALSE,
+        front=_stencil_face(ds.front_face, ds, draw.stencil_ref),
+        back=_stencil_face(ds.back_face, ds, draw.stencil_ref))
     written = set()
     if ps is not None:
         written = {idx for (name, idx) in ps.outputs if name == "SV_TARGET"}
@@ -763,16 +976,7 @@ def _prepare_draw(f: _Frame, cmd: Any, scene: Scene, draw: DrawSpec, render_pass
         for b, dtype in mod.resources.items():
             prev = resources.get(b, (dtype, 0))
             resources[b] = (dtype, prev[1] | stage_bits[stage])
-    layout_bindings = [vk.VkDescriptorSetLayoutBinding(binding=b, descriptorType=t,
-                                                       descriptorCount=1, stageFlags=s)
-                       for b, (t, s) in sorted(resources.items())]
-    set_layout = f.own(vk.vkDestroyDescriptorSetLayout, vk.vkCreateDescriptorSetLayout(
-        d, vk.VkDescriptorSetLayoutCreateInfo(pBindings=layout_bindings or None), None))
-    pipeline_layout = f.own(vk.vkDestroyPipelineLayout, vk.vkCreatePipelineLayout(
-        d, vk.VkPipelineLayoutCreateInfo(pSetLayouts=[set_layout]), None))
-    descriptor_set = None
-    if resources:
-        descriptor_set = _descriptors(f, cmd, draw, set_layout, resources)
+    _set_layout, pipeline_layout, descriptor_set = _descriptor_set(f, cmd, draw, resources, res)
 
     info = vk.VkGraphicsPipelineCreateInfo(
         pStages=stages, pVertexInputState=vertex_input, pInputAssemblyState=assembly,
@@ -784,10 +988,32 @@ def _prepare_draw(f: _Frame, cmd: Any, scene: Scene, draw: DrawSpec, render_pass
     return _Prepared(pipeline, pipeline_layout, descriptor_set, vertex_buffer, index_buffer)
 
 
-def _descriptors(f: _Frame, cmd: Any, draw: DrawSpec, set_layout: Any,
-                 resources: dict[int, tuple[int, int]]) -> Any:
+def _stencil_face(face: Any, ds: Any, ref: int) -> Any:
+    """D3D11_DEPTH_STENCILOP_DESC -> VkStencilOpState (D3D11_STENCIL_OP_x = VK_STENCIL_OP_x + 1
+    in the same order; masks and StencilRef are shared by both faces in D3D11)."""
+    vk = _vk()
+    return vk.VkStencilOpState(
+        failOp=int(face.stencil_fail_op) - 1, passOp=int(face.stencil_pass_op) - 1,
+        depthFailOp=int(face.stencil_depth_fail_op) - 1,
+        compareOp=int(face.stencil_func) - 1, compareMask=ds.stencil_read_mask,
+        writeMask=ds.stencil_write_mask, reference=ref)
+
+
+def _descriptor_set(f: _Frame, cmd: Any, step: Any, resources: dict[int, tuple[int, int]],
+                    res: _Resources) -> tuple[Any, Any, Any]:
+    """The set layout, pipeline layout and descriptor set of a draw or dispatch: the union of
+    what its stages declare, bound from the step's registers."""
     vk = f.vk
     d = f.dev.device
+    layout_bindings = [vk.VkDescriptorSetLayoutBinding(binding=b, descriptorType=t,
+                                                       descriptorCount=1, stageFlags=s)
+                       for b, (t, s) in sorted(resources.items())]
+    set_layout = f.own(vk.vkDestroyDescriptorSetLayout, vk.vkCreateDescriptorSetLayout(
+        d, vk.VkDescriptorSetLayoutCreateInfo(pBindings=layout_bindings or None), None))
+    pipeline_layout = f.own(vk.vkDestroyPipelineLayout, vk.vkCreatePipelineLayout(
+        d, vk.VkPipelineLayoutCreateInfo(pSetLayouts=[set_layout]), None))
+    if not resources:
+        return set_layout, pipeline_layout, None
     counts: dict[int, int] = {}
     for t, _ in resources.values():
         counts[t] = counts.get(t, 0) + 1
@@ -795,29 +1021,48 @@ def _descriptors(f: _Frame, cmd: Any, draw: DrawSpec, set_layout: Any,
         maxSets=1, pPoolSizes=[vk.VkDescriptorPoolSize(t, n) for t, n in counts.items()]), None))
     dset = vk.vkAllocateDescriptorSets(d, vk.VkDescriptorSetAllocateInfo(
         descriptorPool=pool, pSetLayouts=[set_layout]))[0]
+    general = vk.VK_IMAGE_LAYOUT_GENERAL
     writes = []
+
+    def write(b: int, t: int, **info: Any) -> None:
+        writes.append(vk.VkWriteDescriptorSet(dstSet=dset, dstBinding=b, descriptorCount=1,
+                                              descriptorType=t, **info))
+
     for b, (t, _) in sorted(resources.items()):
         if t == vk.VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
-            cb = draw.cbuffers.get(b)
+            cb = step.cbuffers.get(b)
             data = cb.data if cb is not None else bytes(65536)
             buf, _ = f.buffer(len(data), vk.VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, data)
-            info = vk.VkDescriptorBufferInfo(buffer=buf, offset=0, range=len(data))
-            f.keep.append(info)
-            writes.append(vk.VkWriteDescriptorSet(dstSet=dset, dstBinding=b, descriptorCount=1,
-                                                  descriptorType=t, pBufferInfo=[info]))
+            write(b, t, pBufferInfo=[vk.VkDescriptorBufferInfo(buffer=buf, offset=0, range=len(data))])
         elif t == vk.VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE:
-            view = _texture_view(f, cmd, draw.textures.get(b - _TEXTURE_SHIFT))
-            info = vk.VkDescriptorImageInfo(imageView=view,
-                                            imageLayout=vk.VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)
-            writes.append(vk.VkWriteDescriptorSet(dstSet=dset, dstBinding=b, descriptorCount=1,
-                                                  descriptorType=t, pImageInfo=[info]))
+            slot = b - _TEXTURE_SHIFT
+            v = step.resource_views.get(slot)
+            if v is not None:
+                view = res.view(v.resource, v.first_slice, v.array_size, v.dimension, sampled=True)
+                layout = general
+            else:
+                view = _texture_view(f, cmd, step.textures.get(slot))
+                layout = vk.VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL
+            write(b, t, pImageInfo=[vk.VkDescriptorImageInfo(imageView=view, imageLayout=layout)])
+        elif t == vk.VK_DESCRIPTOR_TYPE_SAMPLER:
+            spec = step.samplers.get(b - _SAMPLER_SHIFT)
+            write(b, t, pImageInfo=[vk.VkDescriptorImageInfo(sampler=_sampler(f, spec))])
         else:
-            spec = draw.samplers.get(b - _SAMPLER_SHIFT)
-            info = vk.VkDescriptorImageInfo(sampler=_sampler(f, spec))
-            writes.append(vk.VkWriteDescriptorSet(dstSet=dset, dstBinding=b, descriptorCount=1,
-                                                  descriptorType=t, pImageInfo=[info]))
+            counter = b >= _COUNTER_SHIFT
+            slot = b - (_COUNTER_SHIFT if counter else _UAV_SHIFT)
+            u = step.uavs.get(slot)
+            if u is None:
+                raise LavapipeError(f"the shader uses u{slot}, which the scene does not bind")
+            if t == vk.VK_DESCRIPTOR_TYPE_STORAGE_IMAGE:
+                v = u.view
+                view = res.view(v.resource, v.first_slice, v.array_size, v.dimension)
+                write(b, t, pImageInfo=[vk.VkDescriptorImageInfo(imageView=view, imageLayout=general)])
+            else:
+                sb = res.buffers[u.view.resource]
+                buf, size = (sb.counter, 4) if counter else (sb.buf, sb.size)
+                write(b, t, pBufferInfo=[vk.VkDescriptorBufferInfo(buffer=buf, offset=0, range=size)])
     vk.vkUpdateDescriptorSets(d, len(writes), writes, 0, None)
-    return dset
+    return set_layout, pipeline_layout, dset
 
 
 def _texture_view(f: _Frame, cmd: Any, tex: Any) -> Any:
