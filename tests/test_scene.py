@@ -786,3 +786,204 @@ def test_errors_remaining_limits() -> None:
     fails(scene(textures={"t0": {"pattern": "solid", "size": [0, 4]}}), "textures.t0.size[0]",
           "1..16384")
     fails(scene(rasterizer={"depth_bias": 0.5}), "rasterizer.depth_bias", "expected an integer")
+
+
+# --------------------------------------------------------------------------------------------
+# part 2: stencil, named resources and their views, UAVs, dispatch steps, outputs
+
+D24 = {"format": "D24_UNORM_S8_UINT", "clear": 1.0, "clear_stencil": 3}
+CS = "RWTexture2D<float4> o : register(u0); [numthreads(8, 8, 1)] void main(uint3 i : SV_DispatchThreadID) { o[i.xy] = 1; }"
+
+
+def test_stencil_state_follows_d3d11_depth_stencil_desc() -> None:
+    from hlslpy.pipeline.states import StencilOp
+
+    s = parse(scene(depth_buffer=D24, stencil_ref=7, depth_stencil={
+        "stencil_enable": True, "stencil_read_mask": 0x0F, "stencil_write_mask": 0xF0,
+        "front_face": {"stencil_fail_op": "ZERO", "stencil_depth_fail_op": "D3D11_STENCIL_OP_INVERT",
+                       "stencil_pass_op": "incr_sat", "stencil_func": "NOT_EQUAL"},
+        "back_face": {"stencil_pass_op": "DECR"}}))
+    assert s.depth_buffer.clear_stencil == 3
+    d = s.draws[0]
+    ds = d.depth_stencil
+    assert ds.stencil_enable and (ds.stencil_read_mask, ds.stencil_write_mask) == (0x0F, 0xF0)
+    f, b = ds.front_face, ds.back_face
+    assert (f.stencil_fail_op, f.stencil_depth_fail_op, f.stencil_pass_op, f.stencil_func) == (
+        StencilOp.ZERO, StencilOp.INVERT, StencilOp.INCR_SAT, ComparisonFunc.NOT_EQUAL)
+    # keys not given keep CD3D11_DEPTH_STENCIL_DESC's KEEP / KEEP / KEEP / ALWAYS
+    assert (b.stencil_fail_op, b.stencil_pass_op, b.stencil_func) == (
+        StencilOp.KEEP, StencilOp.DECR, ComparisonFunc.ALWAYS)
+    assert d.stencil_ref == 7 and d.frame_depth and d.depth_view is None
+    assert one().stencil_ref == 0 and not one().depth_stencil.stencil_enable
+
+
+def test_errors_stencil() -> None:
+    base = {"depth_buffer": D24}
+    fails(scene(**base, depth_stencil={"front_face": {"stencil_pass_op": "REPLAC"}}),
+          "depth_stencil.front_face.stencil_pass_op", "did you mean 'REPLACE'")
+    fails(scene(**base, depth_stencil={"back_face": {"stencil_func": "EQUALS"}}),
+          "depth_stencil.back_face.stencil_func", "did you mean 'EQUAL'")
+    fails(scene(**base, depth_stencil={"front_face": {"pass_op": "KEEP"}}),
+          "depth_stencil.front_face.pass_op", "unknown key", "stencil_pass_op")
+    fails(scene(**base, depth_stencil={"stencil_read_mask": 256}),
+          "depth_stencil.stencil_read_mask", "0..255")
+    fails(scene(**base, stencil_ref=300), "stencil_ref", "0..255")
+    fails(scene(depth_buffer=True, depth_stencil={"stencil_enable": True}),
+          "depth_stencil.stencil_enable", "D24_UNORM_S8_UINT", "D32_FLOAT")
+    fails(scene(depth_buffer={"clear_stencil": 1}), "depth_buffer.clear_stencil", "no stencil")
+    fails(scene(depth_buffer={**D24, "clear_stencil": -1}), "depth_buffer.clear_stencil",
+          "out of range")
+
+
+def _cube_scene(**draw: Any) -> dict[str, Any]:
+    """A cube render target filled by one draw, then sampled by a second."""
+    return {
+        "resources": {"cube": {"type": "texture2d", "width": 8, "height": 8, "cube": True,
+                               "format": "R16G16B16A16_FLOAT", "clear": [0, 0, 1]},
+                      "depth": {"type": "texture2d", "width": 8, "height": 8, "array_size": 6,
+                                "format": "D32_FLOAT", "clear": 0.5}},
+        "outputs": ["cube"],
+        "shaders": {"vs": {"source": VS}, "ps": {"source": PS}},
+        "vertex_count": 3,
+        "draws": [{"render_targets": ["cube"], "depth_stencil_view": "depth", **draw},
+                  {"textures": {"t0": {"resource": "cube"}}}],
+    }
+
+
+def test_resources_views_and_bind_flags() -> None:
+    s = parse(_cube_scene())
+    cube, depth = s.resources["cube"], s.resources["depth"]
+    assert (cube.array_size, cube.cube, cube.clear) == (6, True, (0.0, 0.0, 1.0, 0.0))
+    assert cube.bind == {"render_target", "shader_resource"} and depth.bind == {"depth_stencil"}
+    d0, d1 = s.draws
+    assert [v.dimension for v in d0.render_target_views] == ["TEXTURE2DARRAY"]
+    assert (d0.depth_view.dimension, d0.depth_view.array_size) == ("TEXTURE2DARRAY", 6)
+    assert not d0.frame_depth and d0.viewport.width == 8          # the bound targets' size
+    assert d1.render_target_views is None and d1.viewport.width == 256
+    assert d1.resource_views[0].dimension == "TEXTURECUBE" and not d1.textures
+    assert s.outputs == ("cube",)
+    # a depth texture read by a shader is created typeless, with a depth and a colour view
+    only_depth = {"depth": _cube_scene()["resources"]["depth"]}
+    sd = parse({**_cube_scene(), "resources": only_depth, "outputs": [], "draws": [
+        {"render_targets": [], "depth_stencil_view": "depth"},
+        {"textures": {"t0": {"resource": "depth", "dimension": "TEXTURE2DARRAY"}}}]})
+    r = sd.resources["depth"]
+    assert r.texture_format is Format.R32_TYPELESS
+    assert r.view_format("shader_resource") is Format.R32_FLOAT
+    assert r.view_format("depth_stencil") is Format.D32_FLOAT
+    # initial contents: the clear value in the format's bytes, per slice
+    assert r.initial_slice() == np.full(64, 0.5, "<f4").tobytes()
+    head = parse({"resources": {"h": {"type": "texture2d", "width": 2, "height": 1,
+                                      "format": "R32_UINT", "clear": [0xFFFFFFFF]}},
+                  **scene(shaders={"vs": {"source": VS}, "ps": {"source": PS}},
+                          uavs={"u1": "h"})}).resources["h"]
+    assert head.initial_slice() == b"\xff" * 8
+    slices = parse({**_cube_scene(), "draws": [{"render_targets": [
+        {"resource": "cube", "first_slice": 2, "array_size": 1}],
+        "depth_stencil_view": {"resource": "depth", "first_slice": 5, "array_size": 1}}]}).draws[0]
+    assert slices.render_target_views[0] == slices.render_target_views[0].__class__(
+        "cube", "TEXTURE2D", 2, 1)
+
+
+def test_uavs_and_counters() -> None:
+    s = parse({"resources": {"nodes": {"type": "structured_buffer", "stride": 12, "count": 4,
+                                       "counter": True, "clear": 7}},
+               "shaders": {"vs": {"source": VS}, "ps": {"source": PS}}, "vertex_count": 3,
+               "uavs": {"u1": "nodes"},
+               "draws": [{}, {}, {"uavs": {"u1": {"resource": "nodes", "initial_count": 2}}}]})
+    counts = [d.uavs[1].initial_count for d in s.draws]
+    assert counts == [0, -1, 2]              # reset at the first binding, then kept
+    nodes = s.resources["nodes"]
+    assert nodes.initial_slice() == np.full(12, 7, "<u4").tobytes()
+    assert s.draws[0].uavs[1].view.dimension == "BUFFER" and nodes.bind == {"unordered_access"}
+
+
+def test_dispatch_steps() -> None:
+    s = parse({"resources": {"img": {"type": "texture2d", "width": 16, "height": 16,
+                                     "format": "R32G32B32A32_FLOAT"}},
+               "outputs": ["img"],
+               "draws": [{"dispatch": [2, 2], "shaders": {"cs": {"source": CS}},
+                          "uavs": {"u0": "img"}}]})
+    d = s.draws[0]
+    assert d.groups == (2, 2, 1) and d.cs.profile == "cs_5_0" and d.shaders == (d.cs,)
+    from hlslpy.scene import render
+
+    out = render(s).outputs["img"]
+    assert out.shape == (1, 16, 16, 4) and np.all(out == 1.0)
+
+
+def test_dispatch_fills_a_structured_buffer_output() -> None:
+    cs = ("RWStructuredBuffer<uint> b : register(u0); [numthreads(64, 1, 1)] "
+          "void main(uint3 i : SV_DispatchThreadID) { b[b.IncrementCounter()] = i.x * 3; }")
+    s = parse({"resources": {"b": {"type": "structured_buffer", "count": 128, "counter": True}},
+               "outputs": ["b"],
+               "draws": [{"dispatch": [2], "shaders": {"cs": {"source": cs}}, "uavs": {"u0": "b"}}]})
+    from hlslpy.scene import render
+
+    out = render(s).outputs["b"]
+    assert out.shape == (128, 1) and sorted(out[:, 0].tolist()) == [3 * i for i in range(128)]
+
+
+def test_errors_resources_and_views() -> None:
+    def with_res(res: dict[str, Any], **draw: Any) -> dict[str, Any]:
+        return {"resources": res, "shaders": {"vs": {"source": VS}, "ps": {"source": PS}},
+                "vertex_count": 3, "draws": [draw]}
+
+    tex = {"type": "texture2d", "width": 8, "height": 8}
+    fails(with_res({"t": {"type": "texture3d"}}), "resources.t.type", "texture2d")
+    fails(with_res({"t": {**tex, "cube": True, "height": 4}}), "resources.t.cube", "square")
+    fails(with_res({"t": {**tex, "format": "R8_UNORM"}}), "resources.t.format", "resource format")
+    fails(with_res({"t": {**tex, "mips": 2}}), "resources.t.mips", "unknown key")
+    fails(with_res({"t": {**tex, "clear_stencil": 1}}), "resources.t.clear_stencil", "no stencil")
+    fails(with_res({"b": {"type": "structured_buffer", "stride": 6}}), "resources.b.stride",
+          "multiple of 4")
+    fails(with_res({"t": tex}, render_targets=["tt"]), "draws[0].render_targets[0]",
+          "no resource named 'tt'", "did you mean 't'")
+    fails(with_res({"t": {**tex, "format": "D32_FLOAT"}}, render_targets=["t"]),
+          "draws[0].render_targets[0]", "depth texture")
+    fails(with_res({"t": tex}, render_targets=[], depth_stencil_view="t"),
+          "draws[0].depth_stencil_view", "needs a depth format")
+    fails(with_res({"t": tex}, render_targets=[{"resource": "t", "first_slice": 1}]),
+          "draws[0].render_targets[0].first_slice", "0..0")
+    fails(with_res({"t": {**tex, "array_size": 2}},
+                   render_targets=[{"resource": "t", "dimension": "TEXTURECUBE"}]),
+          "draws[0].render_targets[0].dimension", "TEXTURE2DARRAY")
+    fails(with_res({"t": {**tex, "array_size": 2}}, textures={"t0": {"resource": "t",
+                                                                    "dimension": "TEXTURECUBE"}}),
+          "draws[0].textures.t0", "TEXTURECUBE view needs 6 slices")
+    fails(with_res({"t": tex, "u": {**tex, "width": 4}}, render_targets=["t", "u"]),
+          "draws[0].render_targets", "one size")
+    fails(with_res({"b": {"type": "structured_buffer"}}, textures={"t0": {"resource": "b"}}),
+          "draws[0].textures.t0.resource", "structured buffer")
+    fails(with_res({"t": tex}, render_targets=["t"], textures={"t0": {"resource": "t"}}),
+          "draws[0]", "still bound on input")
+    fails(with_res({"t": tex, "u": tex}, render_targets=["t"]), "resources.u", "never bound")
+    fails(with_res({"t": tex}, uavs={"u0": "t"}), "draws[0].uavs.u0", "render target 0",
+          "use u1")
+    fails(with_res({"t": tex}, uavs={"u8": "t"}), "draws[0].uavs.u8", "u0..u7")
+    fails(with_res({"b": {"type": "structured_buffer"}},
+                   uavs={"u1": {"resource": "b", "initial_count": 0}}),
+          "draws[0].uavs.u1.initial_count", "no hidden counter")
+    fails({**with_res({"t": tex}, render_targets=["t"]), "outputs": ["x"]}, "outputs[0]",
+          "not a resource")
+    fails({**with_res({"t": tex}, render_targets=["t"]), "depth_buffer": True,
+           "draws": [{"depth_stencil_view": None}]}, "resources.t", "never bound")
+
+
+def test_errors_dispatch() -> None:
+    res = {"img": {"type": "texture2d", "width": 8, "height": 8, "format": "R32G32B32A32_FLOAT"}}
+
+    def step(**kw: Any) -> dict[str, Any]:
+        return {"resources": res, "draws": [{"dispatch": [1], "shaders": {"cs": {"source": CS}},
+                                             "uavs": {"u0": "img"}, **kw}]}
+
+    fails(step(dispatch=[1, 2, 3, 4]), "draws[0].dispatch", "1 to 3")
+    fails(step(dispatch=[70000]), "draws[0].dispatch[0]", "0..65535")
+    fails(step(vertices=[]), "draws[0].vertices", "unknown key")
+    fails(step(shaders={"ps": {"source": PS}}), "draws[0].shaders.ps", "unknown key")
+    fails(step(shaders={"cs": {"source": CS, "profile": "ps_5_0"}}), "draws[0].shaders.cs.profile",
+          "cs_5_0")
+    fails({"resources": res, "draws": [{"dispatch": [1], "uavs": {"u0": "img"}}]},
+          "draws[0].shaders", "compute shader")
+    fails({**scene(shaders={"vs": {"source": VS}}, uavs={"u1": "img"}), "resources": res},
+          "uavs", "pixel shader")
