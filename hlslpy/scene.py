@@ -1736,14 +1736,13 @@ def _dispatch(entry: dict[str, Any], path: str, base_dir: Path,
                         _uavs(g.get("uavs"), resources, 0, counters))
 
 
-def _bind_uses(steps: Sequence[Any], scene_views: Sequence[tuple[str, str]],
+def _bind_uses(steps: Sequence[Any], paths: Sequence[str],
                resources: dict[str, ResourceSpec]) -> dict[str, ResourceSpec]:
     """Each resource with the BindFlags its bindings need; one left unbound is an error (it
-    would only be cleared), and a draw may not read a resource it also writes."""
+    would only be cleared), and a step may not read a resource it also writes.  ``paths`` are
+    the steps' key paths."""
     uses: dict[str, set[str]] = {n: set() for n in resources}
-    for name, use in scene_views:
-        uses[name].add(use)
-    for i, s in enumerate(steps):
+    for s, step_path in zip(steps, paths, strict=True):
         step_uses: dict[str, set[str]] = {}
         views = [(v, "shader_resource") for v in s.resource_views.values()]
         views += [(u.view, "unordered_access") for u in s.uavs.values()]
@@ -1757,7 +1756,7 @@ def _bind_uses(steps: Sequence[Any], scene_views: Sequence[tuple[str, str]],
         for name, u in step_uses.items():
             if "shader_resource" in u and len(u) > 1:
                 other = sorted(u - {"shader_resource"})[0].replace("_", " ")
-                _fail(_idx("draws", i), f"{name!r} is read through a texture register and bound "
+                _fail(step_path, f"{name!r} is read through a texture register and bound "
                                         f"as a {other} view in the same step; D3D11 unbinds the "
                                         "shader-resource view (\"Resource being set to OM ... is "
                                         "still bound on input\"): use another resource")
@@ -1795,12 +1794,9 @@ def _draw(inputs: dict[str, _Given], draw_path: str, base_dir: Path,
         _check_output_merger(draw_path, rtvs or (), dsv, resources,
                              "render_targets" if rtvs else "depth_stencil_view")
         if rtvs is None:
-            if depth is None:
-                rtvs = ()
-            else:
-                _fail(_key(draw_path, "depth_stencil_view"),
-                      "a draw into the frame's render targets uses the frame's depth buffer; "
-                      "give \"render_targets\" too (or [] for depth only)")
+            _fail(_key(draw_path, "depth_stencil_view"),
+                  "a draw into the frame's render targets can only use the frame's depth buffer "
+                  "(or null); give \"render_targets\" too ([] for a depth-only pass)")
         first = resources[(list(rtvs) + [dsv])[0].resource]
         size = (first.width, first.height)
         depth_format = resources[dsv.resource].format if dsv is not None else None
@@ -1904,7 +1900,8 @@ def parse(data: Any, base_dir: Path | str = ".", *, file: Path | str | None = No
             if name in outputs:
                 _fail(p, f"{name!r} is listed twice")
             outputs.append(name)
-    resources = _bind_uses(draws, [], resources)
+    paths = [_idx("draws", i) for i in range(len(draws))] if "draws" in top else [""]
+    resources = _bind_uses(draws, paths, resources)
     return Scene(tuple(targets), depth, tuple(draws), base,
                  None if file is None else Path(file), description,
                  MappingProxyType(resources), tuple(outputs))
@@ -2052,6 +2049,7 @@ class _Frame:
         self.resources = {name: self._create(r) for name, r in scene.resources.items()}
         self.views: dict[tuple[ViewSpec, str], Any] = {}
         self.bound_srvs: set[int] = set()
+        self.om_uavs = False
 
     def _create(self, r: ResourceSpec) -> Any:
         from .pipeline.resources import (
@@ -2183,6 +2181,11 @@ class _Frame:
             start, uavs, counts = self._uav_list(d.uavs)
             ctx.om_set_render_targets_and_unordered_access_views(
                 len(rtvs), rtvs, dsv, start, len(uavs), uavs, counts)
+            self.om_uavs = True
+        elif self.om_uavs:                  # a draw's UAVs are its own: NumUAVs 0 unbinds them
+            ctx.om_set_render_targets_and_unordered_access_views(len(rtvs), rtvs, dsv,
+                                                                 len(rtvs), 0, [], None)
+            self.om_uavs = False
         else:
             ctx.om_set_render_targets(rtvs, dsv)
         self._set_inputs()

@@ -987,3 +987,39 @@ def test_errors_dispatch() -> None:
           "draws[0].shaders", "compute shader")
     fails({**scene(shaders={"vs": {"source": VS}}, uavs={"u1": "img"}), "resources": res},
           "uavs", "pixel shader")
+
+
+def test_a_pixel_shaders_uav_is_read_by_the_next_draw() -> None:
+    """Draw 0's pixel shader writes a UAV texture (u1, after its one render target); draw 1,
+    without UAVs, reads it through an SRV: the output merger's UAVs are unbound first, so the
+    SRV is not forced to NULL."""
+    from hlslpy.scene import render
+
+    fs = ("float4 v(uint i : SV_VertexID) : SV_Position { float2 t = float2((i << 1) & 2, i & 2);"
+          " return float4(t.x * 2 - 1, 1 - t.y * 2, 0.5, 1); }")
+    write = ("RWTexture2D<float4> u : register(u1); float4 main(float4 p : SV_Position) : SV_Target"
+             " { u[uint2(p.xy)] = float4(p.x / 8, p.y / 8, 0.25, 1); return 0; }")
+    read = ("Texture2D t : register(t0); float4 main(float4 p : SV_Position) : SV_Target"
+            " { return t.Load(int3(p.xy, 0)); }")
+    s = parse({"render_target": {"width": 8, "height": 8, "format": "R32G32B32A32_FLOAT"},
+               "resources": {"img": {"type": "texture2d", "width": 8, "height": 8,
+                                     "format": "R32G32B32A32_FLOAT"}},
+               "vertex_count": 3,
+               "draws": [{"shaders": {"vs": {"source": fs, "entry": "v"}, "ps": {"source": write}},
+                          "uavs": {"u1": "img"}},
+                         {"shaders": {"vs": {"source": fs, "entry": "v"}, "ps": {"source": read}},
+                          "textures": {"t0": {"resource": "img"}}}]})
+    img = render(s, strict=True).targets[0]
+    y, x = np.mgrid[0:8, 0:8] + 0.5
+    np.testing.assert_array_equal(img[..., 0], (x / 8).astype(np.float32))
+    np.testing.assert_array_equal(img[..., 2], 0.25)
+
+
+def test_a_single_draw_names_its_own_path() -> None:
+    tex = {"type": "texture2d", "width": 8, "height": 8}
+    fails({"resources": {"t": tex}, "shaders": {"vs": {"source": VS}, "ps": {"source": PS}},
+           "vertex_count": 3, "render_targets": ["t"], "textures": {"t0": {"resource": "t"}}},
+          "", "still bound on input")
+    fails({"resources": {"t": {**tex, "format": "D32_FLOAT"}}, "shaders": {"vs": {"source": VS}},
+           "vertex_count": 3, "depth_stencil_view": "t"}, "depth_stencil_view",
+          "give \"render_targets\" too")

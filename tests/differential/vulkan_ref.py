@@ -25,6 +25,25 @@ How D3D11 conventions are kept on Vulkan:
   one (VK_EXT_custom_border_color); MinLOD below 0 is the same as 0 in both APIs.
 * lavapipe's LOD is computed per pixel (``GALLIVM_PERF=no_quad_lod``), as hlslpy does, instead
   of once per quad.
+* The steps of a scene run in one command buffer in order, a global memory barrier between
+  them, as D3D11's immediate context makes them appear to run; every image stays in
+  VK_IMAGE_LAYOUT_GENERAL and each draw has its own render pass that loads and stores its
+  attachments.  Frame targets and resources start with vkCmdClear*Image of their clear values.
+* Layered rendering: a draw's render-target and depth views cover the view's slices
+  (VK_IMAGE_VIEW_TYPE_2D_ARRAY, a framebuffer of that many layers); SV_RenderTargetArrayIndex is
+  glslang's gl_Layer.  Cube resources are VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT images seen
+  through VK_IMAGE_VIEW_TYPE_CUBE; both APIs use the same face order and orientation.
+* Stencil: D3D11_STENCIL_OP_x is VK_STENCIL_OP_x + 1 and D3D11's one pair of masks and one
+  StencilRef apply to both faces.  A depth texture read by a shader is sampled through its
+  depth aspect, with a compare-enabled sampler for SampleCmp.
+* UAVs: u# becomes binding 200 + # (``--suavb``), storage images and storage buffers; glslang's
+  hidden counter of a structured buffer (``name@count``) is moved to binding 300 + # and
+  pUAVInitialCounts is a vkCmdFillBuffer of it.  Compute shaders run with
+  vkCmdDispatch.  Neither API orders a pixel shader's UAV accesses (atomics included) across
+  invocations (D3D11.3 only does for rasterizer-ordered views); hlslpy applies them in
+  rasterization order, lavapipe in whatever order its threads run.  Scenes therefore compare
+  only what both specs define regardless of that order: the resolved image of a linked-list
+  OIT, not its node buffer.
 
 Known differences from D3D11 that this reference keeps (measured against hlslpy, see
 test_vs_hlslpy.py): SV_VertexID/SV_InstanceID include start_vertex/base_vertex/start_instance
