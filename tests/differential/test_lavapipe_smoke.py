@@ -345,6 +345,28 @@ def gs_point_sprites(scene, res) -> None:
 
 
 @check
+def gs_adjacency(scene, res) -> None:
+    img = res.targets[0]
+    c = [v["COLOR"] for v in _json("gs_adjacency")["draws"][0]["vertices"]]
+    # each corner takes the colour of the adjacent vertex after it: triangle (0, 1, 2) the
+    # colours of vertices 3, 4, 5, triangle (1, 3, 2) those of 6, 7, 0
+    for (x, y), tri, cols in (((14, 14), [(6, 6), (42, 4), (8, 40)], (3, 4, 5)),
+                              ((36, 30), [(42, 4), (46, 38), (8, 40)], (6, 7, 0))):
+        lam = barycentric((x + 0.5, y + 0.5), tri)
+        expect(img, x, y, lam @ np.array([c[k] for k in cols]))
+    # the first segment (6.5, 50.5) -> (30.5, 57.5): red at its start, green at its end (the
+    # adjacent vertices), linear along it
+    t = ((18.5 - 6.5) * 24 + (53.5 - 50.5) * 7) / (24 ** 2 + 7 ** 2)
+    expect(img, 18, 53, [1 - 0.8 * t, 0.2 + 0.8 * t, 0.2, 1], tol=2)
+
+
+def _json(stem: str) -> dict:
+    import json
+
+    return json.loads((SCENES / f"{stem}.json").read_text())
+
+
+@check
 def stencil_mask(scene, res) -> None:
     img = res.targets[0]
     a = coverage(64, 64, [(4, 4), (56, 10), (10, 50)])
@@ -407,9 +429,7 @@ def cube_target(scene, res) -> None:
 
 @check
 def shadow_pcf(scene, res) -> None:
-    import json
-
-    data = json.loads((SCENES / "shadow_pcf.json").read_text())
+    data = _json("shadow_pcf")
     light_vp, camera_vp = (np.array(e["matrix"]) for e in data["cbuffers"]["b0"][:2])
 
     def pixel(p):

@@ -61,6 +61,7 @@ ALLOWED: dict[str, int] = {
     # Part 2 (geometry shaders, stencil, layered targets, comparison sampling, UAVs, compute).
     "gs_thick_lines": 0,
     "gs_point_sprites": 0,
+    "gs_adjacency": 0,
     "stencil_mask": 0,
     "cube_target": 0,
     # The shadow map's depths differ by up to 1.5e-4 (see DEPTH_TOLERANCE); where a comparison

@@ -157,6 +157,9 @@ def _compile(source: str, entry: str, stage: str, defines: tuple[tuple[str, str]
         cmd += [f"-D{name}={value}" for name, value in defines]
         cmd.append(str(src))
         proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        if proc.returncode < 0:
+            raise LavapipeError(f"glslang crashed (signal {-proc.returncode}) compiling the "
+                                f"{stage} shader ({entry})")
         if proc.returncode != 0:
             raise LavapipeError(f"glslang cannot compile the {stage} shader ({entry}):\n"
                                 f"{proc.stdout}{proc.stderr}")

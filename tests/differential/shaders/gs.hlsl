@@ -94,3 +94,42 @@ float4 PSSprite(SpriteOut i) : SV_Target
     clip(1.0 - r2);
     return float4(i.color.rgb * (1.0 - 0.5 * r2), 1.0);
 }
+
+// --- adjacency: which vertex is where in a primitive with adjacency (D3D11 and Vulkan agree:
+// triangleadj is v0, adjacent, v1, adjacent, v2, adjacent; lineadj is adjacent, v0, v1,
+// adjacent).  Each corner takes the colour of the adjacent vertex that follows it.  Only with
+// ADJACENCY defined: glslang (11.x) crashes compiling any geometry shader of a file that also
+// holds geometry shaders of other input primitive types.
+#ifdef ADJACENCY
+
+[maxvertexcount(3)]
+void GSTriangleAdj(triangleadj PointOut v[6], inout TriangleStream<PointOut> stream)
+{
+    [unroll]
+    for (int k = 0; k < 3; ++k)
+    {
+        PointOut o;
+        o.pos = v[2 * k].pos;
+        o.color = v[2 * k + 1].color;
+        stream.Append(o);
+    }
+}
+
+// The segment v[1] -> v[2] as a 4-pixel-wide quad, its ends coloured by the adjacent vertices.
+[maxvertexcount(4)]
+void GSLineAdj(lineadj PointOut v[4], inout TriangleStream<PointOut> stream)
+{
+    float2 d = normalize((v[2].pos.xy - v[1].pos.xy) * target.xy);
+    float2 n = float2(-d.y, d.x) * 2.0 / target.xy * 2.0;     // 2 pixels either side, in NDC
+    const float side[2] = { 1.0, -1.0 };
+    [unroll]
+    for (int k = 0; k < 4; ++k)
+    {
+        PointOut o;
+        int end = k / 2;
+        o.pos = float4(v[1 + end].pos.xy + n * side[k % 2], v[1 + end].pos.zw);
+        o.color = v[end == 0 ? 0 : 3].color;
+        stream.Append(o);
+    }
+}
+#endif
