@@ -1628,13 +1628,17 @@ def _view(v: Any, path: str, use: str, resources: Mapping[str, ResourceSpec],
                                            f"dimension; use one of {', '.join(dims)}"
                                            f"{_suggest(dim, dims)}")
     else:
-        dim = ("TEXTURECUBE" if r.cube and use == "shader_resource" and count == 6
-               else "TEXTURE2DARRAY" if count > 1 else "TEXTURE2D")
-    if dim == "TEXTURE2D" and count != 1:
-        _fail(path, "a TEXTURE2D view has one slice; give \"array_size\": 1 or "
-                    "\"dimension\": \"TEXTURE2DARRAY\"")
-    if dim == "TEXTURECUBE" and (not r.cube or count != 6):
-        _fail(path, "a TEXTURECUBE view needs 6 slices of a \"cube\": true resource")
+        dim = ("TEXTURECUBE" if r.cube and use == "shader_resource" and count == 6 and first == 0
+               else "TEXTURE2DARRAY" if count > 1 or first > 0 else "TEXTURE2D")
+    # D3D11_TEX2D_SRV / _RTV / _DSV / _UAV and D3D11_TEXCUBE_SRV have no FirstArraySlice: such
+    # a view is slice 0 (and the 6 faces from slice 0); other slices need an array view
+    if dim == "TEXTURE2D" and (count != 1 or first != 0):
+        _fail(path, "a TEXTURE2D view is slice 0 alone (D3D11's TEXTURE2D views have no "
+                    "FirstArraySlice); give \"dimension\": \"TEXTURE2DARRAY\" (a "
+                    "Texture2DArray in the shader) for other slices")
+    if dim == "TEXTURECUBE" and (not r.cube or count != 6 or first != 0):
+        _fail(path, "a TEXTURECUBE view is the 6 faces from slice 0 of a \"cube\": true "
+                    "resource")
     return ViewSpec(name, dim, first, count), d
 
 

@@ -881,8 +881,9 @@ def test_resources_views_and_bind_flags() -> None:
     slices = parse({**_cube_scene(), "draws": [{"render_targets": [
         {"resource": "cube", "first_slice": 2, "array_size": 1}],
         "depth_stencil_view": {"resource": "depth", "first_slice": 5, "array_size": 1}}]}).draws[0]
-    assert slices.render_target_views[0] == slices.render_target_views[0].__class__(
-        "cube", "TEXTURE2D", 2, 1)
+    view = slices.render_target_views[0]
+    assert view == view.__class__("cube", "TEXTURE2DARRAY", 2, 1)    # TEXTURE2D views are slice 0
+    assert slices.depth_view.dimension == "TEXTURE2DARRAY"
 
 
 def test_uavs_and_counters() -> None:
@@ -950,7 +951,10 @@ def test_errors_resources_and_views() -> None:
           "draws[0].render_targets[0].dimension", "TEXTURE2DARRAY")
     fails(with_res({"t": {**tex, "array_size": 2}}, textures={"t0": {"resource": "t",
                                                                     "dimension": "TEXTURECUBE"}}),
-          "draws[0].textures.t0", "TEXTURECUBE view needs 6 slices")
+          "draws[0].textures.t0", "TEXTURECUBE view is the 6 faces")
+    fails(with_res({"t": {**tex, "array_size": 2}}, textures={"t0": {
+        "resource": "t", "first_slice": 1, "dimension": "TEXTURE2D"}}),
+          "draws[0].textures.t0", "no FirstArraySlice", "TEXTURE2DARRAY")
     fails(with_res({"t": tex, "u": {**tex, "width": 4}}, render_targets=["t", "u"]),
           "draws[0].render_targets", "one size")
     fails(with_res({"b": {"type": "structured_buffer"}}, textures={"t0": {"resource": "b"}}),

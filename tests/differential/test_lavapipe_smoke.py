@@ -360,6 +360,26 @@ def gs_adjacency(scene, res) -> None:
     expect(img, 18, 53, [1 - 0.8 * t, 0.2 + 0.8 * t, 0.2, 1], tol=2)
 
 
+@check
+def array_targets(scene, res) -> None:
+    # slice s holds the triangle moved by (0.3 s - 0.3, 0.2 s - 0.2) in NDC and tinted by
+    # (1 - 0.3 s, 0.5 + 0.25 s, 1); target 1 has the colour's bgr doubled, alpha 1
+    verts = [(-0.5, 0.6), (0.7, 0.4), (0.1, -0.6)]
+    cols = np.array([[1, 0.2, 0.2], [0.2, 1, 0.2], [0.2, 0.2, 1]])
+    first, second = res.outputs["first"], res.outputs["second"]
+    assert first.shape == second.shape == (3, 16, 16, 4)
+    for s in range(3):
+        tri = [((x + 0.3 * s - 0.3 + 1) * 8, (1 - y - 0.2 * s + 0.2) * 8) for x, y in verts]
+        cx, cy = (int(sum(p[k] for p in tri) / 3) for k in (0, 1))
+        rgb = barycentric((cx + 0.5, cy + 0.5), tri) @ cols * [1 - 0.3 * s, 0.5 + 0.25 * s, 1]
+        expect(first[s], cx, cy, [*rgb, 1])
+        np.testing.assert_allclose(second[s, cy, cx], [*(rgb[::-1] * 2), 1], atol=2e-3)
+        expect(first[s], 0, 15, [0.1, 0.1, 0.3, 1])                   # the clear colour
+    # the window: slice k of target 0 at the top, slice 1 of target 1 halved below
+    np.testing.assert_array_equal(codes(res.targets[0][:16, 16:32]), codes(first[1]))
+    assert np.abs(codes(res.targets[0][16:, :16]) - codes(second[1] * 0.5)).max() <= 1
+
+
 def _json(stem: str) -> dict:
     import json
 

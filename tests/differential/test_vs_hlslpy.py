@@ -70,6 +70,7 @@ ALLOWED: dict[str, int] = {
     "shadow_pcf": 4,
     "compute_uav": 0,
     "oit_linked_list": 0,
+    "array_targets": 0,
 }
 
 # Differing texels allowed per output resource ("scene.resource"), with the same metric for
@@ -79,6 +80,8 @@ OUTPUTS_ALLOWED: dict[str, int] = {
     "cube_target.cube": 0,
     "shadow_pcf.shadow": 0,
     "compute_uav.image": 0,
+    "array_targets.first": 0,
+    "array_targets.second": 0,
 }
 # Depth: hlslpy sets up the depth plane over the snapped (16.8 fixed-point) vertex positions, as
 # D3D11.3 3.4.1 requires; lavapipe's plane is closer to the unsnapped one (on the floor of
