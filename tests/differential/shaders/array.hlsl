@@ -3,35 +3,10 @@
 // targets.  The second draw shows the three slices of target 0 side by side through a
 // Texture2DArray, and slice 1 of target 1 through a one-slice array view starting there
 // (FirstArraySlice 1: the shader's slice 0 is the resource's slice 1).
-struct VSIn
-{
-    float3 pos : POSITION;
-    float4 color : COLOR;
-};
-
-struct VSOut
-{
-    float4 pos : SV_Position;
-    float4 color : COLOR;
-};
-
-VSOut VSMain(VSIn v)
-{
-    VSOut o;
-    o.pos = float4(v.pos, 1.0);
-    o.color = v.color;
-    return o;
-}
-
-struct SliceOut
-{
-    float4 pos : SV_Position;
-    float4 color : COLOR;
-    uint slice : SV_RenderTargetArrayIndex;
-};
+#include "common.hlsl"
 
 [maxvertexcount(9)]
-void GSSlices(triangle VSOut tri[3], inout TriangleStream<SliceOut> stream)
+void GSSlices(triangle ColorOut tri[3], inout TriangleStream<LayeredOut> stream)
 {
     [unroll]
     for (uint s = 0; s < 3; ++s)
@@ -39,7 +14,7 @@ void GSSlices(triangle VSOut tri[3], inout TriangleStream<SliceOut> stream)
         [unroll]
         for (int v = 0; v < 3; ++v)
         {
-            SliceOut o;
+            LayeredOut o;
             o.pos = tri[v].pos + float4(0.3 * s - 0.3, 0.2 * s - 0.2, 0, 0);
             o.color = tri[v].color * float4(1.0 - 0.3 * s, 0.5 + 0.25 * s, 1.0, 1.0);
             o.slice = s;
@@ -55,7 +30,7 @@ struct Targets
     float4 second : SV_Target1;
 };
 
-Targets PSTwo(SliceOut i)
+Targets PSTwo(LayeredOut i)
 {
     Targets o;
     o.first = i.color;
@@ -66,21 +41,6 @@ Targets PSTwo(SliceOut i)
 Texture2DArray layers : register(t0);
 Texture2DArray one_slice : register(t1);
 SamplerState point_sampler : register(s0);
-
-struct ScreenOut
-{
-    float4 pos : SV_Position;
-    float2 uv : TEXCOORD0;
-};
-
-ScreenOut VSScreen(uint id : SV_VertexID)
-{
-    ScreenOut o;
-    float2 uv = float2((id << 1) & 2, id & 2);
-    o.pos = float4(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.5, 1.0);
-    o.uv = uv;
-    return o;
-}
 
 float4 PSShow(ScreenOut i) : SV_Target
 {

@@ -16,13 +16,9 @@ void CSMain(uint3 id : SV_DispatchThreadID, uint3 gid : SV_GroupID, uint index :
     image[id.xy] = float4((id.x & 7) / 7.0, (id.y & 15) / 15.0, group_sum / 960.0, checker);
 }
 
-Texture2D<float4> shown : register(t0);
+#include "common.hlsl"
 
-float4 VSScreen(uint id : SV_VertexID) : SV_Position
-{
-    float2 uv = float2((id << 1) & 2, id & 2);
-    return float4(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.5, 1.0);
-}
+Texture2D<float4> shown : register(t0);
 
 float4 PSShow(float4 pos : SV_Position) : SV_Target
 {

@@ -2,6 +2,8 @@
 // (tutorials/book/listings/ch2_07_gs_thick_line.hlsl, used unchanged) expects: NDC positions,
 // a colour and a half width (PSIZE0) per vertex.  Point sprites: each point becomes a
 // camera-facing square of `sprite.x` pixels with a round cut-out.
+#include "common.hlsl"
+
 cbuffer Frame : register(b0)
 {
     float4 target;   // x, y: render-target width and height in pixels
@@ -44,24 +46,9 @@ float4 PSColor(ColorIn i) : SV_Target
 
 // --- point sprites
 
-struct PointIn
+ColorOut VSPoint(ColorVertex v)
 {
-    float3 pos : POSITION;     // pixels (x right, y down) and depth
-    float4 color : COLOR;
-};
-
-struct PointOut
-{
-    float4 pos : SV_Position;
-    float4 color : COLOR;
-};
-
-PointOut VSPoint(PointIn v)
-{
-    PointOut o;
-    o.pos = float4(v.pos.x / target.x * 2.0 - 1.0, 1.0 - v.pos.y / target.y * 2.0, v.pos.z, 1.0);
-    o.color = v.color;
-    return o;
+    return pixel_vertex(v, target.xy);
 }
 
 struct SpriteOut
@@ -72,7 +59,7 @@ struct SpriteOut
 };
 
 [maxvertexcount(4)]
-void GSSprite(point PointOut p[1], inout TriangleStream<SpriteOut> stream)
+void GSSprite(point ColorOut p[1], inout TriangleStream<SpriteOut> stream)
 {
     float2 half_size = sprite.x / target.xy;   // NDC units per half sprite
     const float2 corners[4] = { float2(-1, 1), float2(1, 1), float2(-1, -1), float2(1, -1) };
@@ -103,12 +90,12 @@ float4 PSSprite(SpriteOut i) : SV_Target
 #ifdef ADJACENCY
 
 [maxvertexcount(3)]
-void GSTriangleAdj(triangleadj PointOut v[6], inout TriangleStream<PointOut> stream)
+void GSTriangleAdj(triangleadj ColorOut v[6], inout TriangleStream<ColorOut> stream)
 {
     [unroll]
     for (int k = 0; k < 3; ++k)
     {
-        PointOut o;
+        ColorOut o;
         o.pos = v[2 * k].pos;
         o.color = v[2 * k + 1].color;
         stream.Append(o);
@@ -117,7 +104,7 @@ void GSTriangleAdj(triangleadj PointOut v[6], inout TriangleStream<PointOut> str
 
 // The segment v[1] -> v[2] as a 4-pixel-wide quad, its ends coloured by the adjacent vertices.
 [maxvertexcount(4)]
-void GSLineAdj(lineadj PointOut v[4], inout TriangleStream<PointOut> stream)
+void GSLineAdj(lineadj ColorOut v[4], inout TriangleStream<ColorOut> stream)
 {
     float2 d = normalize((v[2].pos.xy - v[1].pos.xy) * target.xy);
     float2 n = float2(-d.y, d.x) * 2.0 / target.xy * 2.0;     // 2 pixels either side, in NDC
@@ -125,7 +112,7 @@ void GSLineAdj(lineadj PointOut v[4], inout TriangleStream<PointOut> stream)
     [unroll]
     for (int k = 0; k < 4; ++k)
     {
-        PointOut o;
+        ColorOut o;
         int end = k / 2;
         o.pos = float4(v[1 + end].pos.xy + n * side[k % 2], v[1 + end].pos.zw);
         o.color = v[end == 0 ? 0 : 3].color;

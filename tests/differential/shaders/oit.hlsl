@@ -4,6 +4,8 @@
 // the resolve pass sorts each list far to near and blends it.  The nodes' order in memory
 // depends on the order fragments run in, which neither D3D11 nor Vulkan fixes; the resolved
 // image does not.
+#include "common.hlsl"
+
 cbuffer Frame : register(b0)
 {
     float4 target;   // x, y: render-target width and height in pixels
@@ -19,24 +21,9 @@ struct ListNode
 globallycoherent RWTexture2D<uint> head_buffer : register(u1);
 globallycoherent RWStructuredBuffer<ListNode> fragments : register(u2);
 
-struct VSIn
+ColorOut VSMain(ColorVertex v)
 {
-    float3 pos : POSITION;
-    float4 color : COLOR;
-};
-
-struct VSOut
-{
-    float4 pos : SV_Position;
-    float4 color : COLOR;
-};
-
-VSOut VSMain(VSIn v)
-{
-    VSOut o;
-    o.pos = float4(v.pos.x / target.x * 2.0 - 1.0, 1.0 - v.pos.y / target.y * 2.0, v.pos.z, 1.0);
-    o.color = v.color;
-    return o;
+    return pixel_vertex(v, target.xy);
 }
 
 uint packColor(float4 color)
@@ -49,7 +36,7 @@ float4 unpackColor(uint color)
     return float4((color >> 24) & 0xff, (color >> 16) & 0xff, (color >> 8) & 0xff, color & 0xff) / 255.0;
 }
 
-float4 PSFill(VSOut i) : SV_Target
+float4 PSFill(ColorOut i) : SV_Target
 {
     uint node = fragments.IncrementCounter();
     uint previous;
@@ -63,12 +50,6 @@ float4 PSFill(VSOut i) : SV_Target
 }
 
 static const int MAX_FRAGMENTS = 8;
-
-float4 VSScreen(uint id : SV_VertexID) : SV_Position
-{
-    float2 uv = float2((id << 1) & 2, id & 2);
-    return float4(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.5, 1.0);
-}
 
 float4 PSResolve(float4 pos : SV_Position) : SV_Target
 {
