@@ -1,7 +1,7 @@
 """hlslpy's pipeline against the lavapipe reference, scene by scene, both rendered at test time.
 
 Metric: per channel, the absolute difference in 8-bit steps (float targets are scaled by 255 the
-same way).  A pixel *differs* when any channel is off by more than one step; docs/scene-format.md
+same way).  The resources a scene lists in ``outputs`` are compared too (OUTPUTS_ALLOWED).  A pixel *differs* when any channel is off by more than one step; docs/scene-format.md
 allows +-1 because values landing exactly on .5 flip with tiny interpolation differences.  Each
 scene states how many differing pixels it tolerates and why.
 """
@@ -84,10 +84,10 @@ OUTPUTS_ALLOWED: dict[str, int] = {
     "array_targets.second": 0,
 }
 # Depth: hlslpy sets up the depth plane over the snapped (16.8 fixed-point) vertex positions, as
-# D3D11.3 3.4.1 requires; lavapipe's plane is closer to the unsnapped one (on the floor of
-# shadow_pcf: exact 0.6488135, lavapipe 0.6488144, hlslpy 0.6488184). The difference is at most
-# the depth slope times the snapping error (1/512 pixel): 1.5e-4 on the steepest surface, 2^-12
-# allows it.
+# D3D11.3 3.4.1 requires, lavapipe over the unsnapped ones (shadow-map texel (20, 10) on the
+# floor of shadow_pcf: the plane through the snapped vertices gives 0.6488183, hlslpy 0.6488184;
+# through the unsnapped ones 0.6488144, lavapipe 0.6488144). The difference is at most the depth
+# slope times the snapping error (1/512 pixel): 1.5e-4 on the steepest surface; 2^-12 allows it.
 DEPTH_TOLERANCE = 2.0 ** -12
 
 
