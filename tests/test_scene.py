@@ -1027,3 +1027,31 @@ def test_a_single_draw_names_its_own_path() -> None:
     fails({"resources": {"t": {**tex, "format": "D32_FLOAT"}}, "shaders": {"vs": {"source": VS}},
            "vertex_count": 3, "depth_stencil_view": "t"}, "depth_stencil_view",
           "give \"render_targets\" too")
+
+
+@pytest.mark.parametrize("ref, drawn", [(5, True), (4, False)])
+def test_stencil_clears_reach_the_stencil_test(ref: int, drawn: bool) -> None:
+    """The frame's depth buffer and a depth-stencil resource start with their clear_stencil:
+    a stencil test EQUAL against it passes only with that StencilRef."""
+    from hlslpy.scene import render
+
+    fs = ("float4 main(uint i : SV_VertexID) : SV_Position { float2 t = float2((i << 1) & 2, i & 2);"
+          " return float4(t.x * 2 - 1, 1 - t.y * 2, 0.25, 1); }")
+    ds = {"stencil_enable": True, "front_face": {"stencil_func": "EQUAL",
+                                                 "stencil_pass_op": "INCR"}}
+    s = parse({"render_target": {"width": 4, "height": 4},
+               "depth_buffer": {"format": "D24_UNORM_S8_UINT", "clear_stencil": 5},
+               "resources": {"rt": {"type": "texture2d", "width": 2, "height": 2},
+                             "ds": {"type": "texture2d", "width": 2, "height": 2,
+                                    "format": "D24_UNORM_S8_UINT", "clear": 0.5,
+                                    "clear_stencil": 5}},
+               "outputs": ["rt", "ds"],
+               "shaders": {"vs": {"source": fs}, "ps": {"source": PS}}, "vertex_count": 3,
+               "depth_stencil": ds, "stencil_ref": ref,
+               "draws": [{}, {"render_targets": ["rt"], "depth_stencil_view": "ds"}]})
+    r = render(s, strict=True)
+    assert np.all(r.targets[0][..., 0] == (1.0 if drawn else 0.0))
+    assert np.all(r.outputs["rt"][0, ..., 0] == (1.0 if drawn else 0.0))
+    depth_stencil = r.outputs["ds"][0]
+    assert np.all(depth_stencil[..., 1] == (6 if drawn else 5))        # INCR where it passed
+    np.testing.assert_allclose(depth_stencil[..., 0], 0.25 if drawn else 0.5, atol=1e-6)
