@@ -174,6 +174,55 @@ def test_structs_arrays_and_dynamic_indexing():
     assert np.array_equal(out[:, 2], np.argmax(d, axis=1).astype(np.float32))
 
 
+def test_arrays_are_values_when_stores_update_them_in_place():
+    """HLSL arrays are values (assignment and `in` parameters copy).  Arrays used only as
+    `a[i]` are updated in place (R.own + put_index(own=True)); copies made by `b = a`, by
+    an `in` parameter, by an element read `t = a[k]`, by a declaration inside a loop or by an
+    `out` parameter assigned from a static array must never see those in-place stores."""
+    src = r"""
+    static float g[4] = { 1, 2, 3, 4 };
+    float helper(float a[4]) { a[0] = 100; return a[0] + a[1]; }
+    void fill(out float o[4]) { o = g; }
+    float4 main(float4 d : D) : SV_Target {
+        float a[4] = { d.x, d.y, d.z, d.w };
+        float b[4] = a;
+        b[1] = 5;
+        float s = helper(a);
+        float e[4];
+        fill(e);
+        e[0] = 50;
+        s += g[0] + e[0] * 0;
+        a[0] += 0;
+        float c[4];
+        for (int i = 0; i < 4; i++) { float t[2]; t[0] = i; t[1] = a[i]; c[i] = t[0] + t[1]; }
+        float keep = b[2];
+        if (d.x > 0.5) { b[2] = 7; } else { b[3] = 9; }
+        int k = (int)(d.y * 4);
+        float old = b[k];
+        b[k] = -1;
+        return float4(a[0] + a[1] * 10, b[1] + b[2] + b[3] + keep, s + c[3], old + b[k & 3]);
+    }
+    """
+    sh = hlslpy.compile(src)
+    py = sh.python_source
+    assert "R.own(" in py and ", True)" in py
+    rng = np.random.default_rng(5)
+    d = rng.random((64, 4)).astype(np.float32)
+    out = sh.run({"d": d})["SV_Target"]
+    x, y, z, w = (d[:, i] for i in range(4))
+    b = np.stack([x, np.full_like(x, 5), z, w], axis=1)
+    keep = b[:, 2].copy()
+    b[x > 0.5, 2] = 7
+    b[~(x > 0.5), 3] = 9
+    k = (y * 4).astype(np.int32)
+    old = b[np.arange(64), k]
+    b[np.arange(64), k] = -1
+    assert np.array_equal(out[:, 0], x + y * np.float32(10))
+    assert np.array_equal(out[:, 1], b[:, 1] + b[:, 2] + b[:, 3] + keep)
+    assert np.array_equal(out[:, 2], (np.float32(100) + y + np.float32(1)) + (np.float32(3) + w))
+    assert np.array_equal(out[:, 3], old + b[np.arange(64), k & 3])
+
+
 def test_matrices_swizzles_and_mul_forms():
     src = r"""
     cbuffer C { row_major float4x4 M; float3x3 R3; };

@@ -144,6 +144,8 @@ class _Fn:
     tmp: int = 0
     loops: list[_Loop] = field(default_factory=list)
     dead: bool = False
+    #: uids of array variables updated in place (see _private_arrays)
+    private: frozenset[int] = frozenset()
 
 
 class Emitter:
@@ -269,6 +271,12 @@ class Emitter:
         self.ind = 1
         self.w("G = c.g")
         self.w("r = None")
+        assert f.decl.body is not None
+        if not self.trace:
+            self.fn.private = _private_arrays(f.decl.body)
+            for p in f.params:
+                if p.uid in self.fn.private:
+                    self.w(f"{self.var(p)} = R.own(c, {self.var(p)}, {tinfo_code(tinfo(p.type))})")
         if self.trace:
             pairs = ", ".join(f"({self.ids[p.uid]}, {self.var(p)}, {tinfo_code(tinfo(p.type))})"
                               for p in f.params)
@@ -458,6 +466,8 @@ class Emitter:
         else:
             code = zeros_code(sym.type)
         self.w(f"{name} = {code}")
+        if self.fn is not None and sym.uid in self.fn.private:
+            self.w(f"{name} = R.own(c, {name}, {tinfo_code(tinfo(sym.type))})")
         self.trace_step(sid, [sym])
 
     def init_value(self, init: ast.Expr, t: T.Type) -> str:
@@ -880,7 +890,10 @@ class Emitter:
             ocode = self.lvalue_read(obj)
             mm = "m" if masked else "None"
             if isinstance(ot, T.ArrayType):
-                self._store(obj, f"R.put_index(c, {ocode}, {i}, {val}, {mm}, {tinfo_code(tinfo(ot.element))})", masked=False)
+                own = (", True" if self.fn is not None and isinstance(obj, ast.Name)
+                       and isinstance(obj.symbol, VarSymbol) and obj.symbol.uid in self.fn.private else "")
+                self._store(obj, f"R.put_index(c, {ocode}, {i}, {val}, {mm}, {tinfo_code(tinfo(ot.element))}{own})",
+                            masked=False)
             elif isinstance(ot, T.VectorType):
                 self._store(obj, f"R.put_vindex(c, {ocode}, {i}, {val}, {mm})", masked=False)
             elif isinstance(ot, T.MatrixType):
@@ -1188,6 +1201,33 @@ def _region_symbols(nodes: list[ast.Stmt]) -> tuple[list[VarSymbol], set[VarSymb
                         if b is not None:
                             written.add(b)
     return used, written, declared
+
+
+def _private_arrays(body: ast.Stmt) -> frozenset[int]:
+    """Array locals and parameters that can be updated in place: every use of the name is
+    ``name[i]`` (read or store) or an argument of a user function, so no other variable can
+    ever hold the same numpy array, and at least one element is stored.  Their value is copied once (``R.own``) where they get
+    it, instead of once per element store."""
+    indexed: set[int] = set()
+    names: list[ast.Name] = []
+    for n in ast.walk(body):
+        if isinstance(n, ast.Index) and isinstance(n.object, ast.Name):
+            indexed.add(id(n.object))
+        elif isinstance(n, ast.Call) and isinstance(n.resolved, FunctionSymbol):
+            # a user function never updates its argument in place (its own copy first, R.own);
+            # an out/inout result is stored back by R.put_agg, which copies it
+            indexed.update(id(a) for a in n.args if isinstance(a, ast.Name))
+        elif isinstance(n, ast.Name) and isinstance(n.symbol, VarSymbol):
+            names.append(n)
+    ok: set[int] = set()
+    bad: set[int] = set()
+    for n in names:
+        sym = n.symbol
+        if not isinstance(sym.type, T.ArrayType) or sym.kind not in ("local", "param"):
+            continue
+        (ok if id(n) in indexed else bad).add(sym.uid)
+    _, written, _ = _region_symbols([body])
+    return frozenset(u for u in ok - bad if any(w.uid == u for w in written))
 
 
 def _base_name(e: ast.Expr) -> VarSymbol | None:

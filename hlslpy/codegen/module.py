@@ -29,7 +29,7 @@ def _public(mod: Any, extra: tuple[str, ...] = ()) -> SimpleNamespace:
 
 _CORE_NAMES = ("Context", "m_and", "m_andnot", "m_or", "live", "active", "zeros",
                "lanes", "put", "put_agg", "copy", "swz", "sswz", "put_swz", "mswz", "put_mswz", "index",
-               "put_index", "vindex", "put_vindex", "mrow", "put_mrow", "build", "stack", "cast_struct",
+               "put_index", "own", "vindex", "put_vindex", "mrow", "put_mrow", "build", "stack", "cast_struct",
                "loop_limit", "runtime_error", "discard", "clip_mask", "INF", "NAN", "scalar", "split",
                "first", "select_agg", "compactor", "gs_alloc", "gs_read", "gs_index", "gs_store",
                "gs_put", "gs_atomic")

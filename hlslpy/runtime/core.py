@@ -136,6 +136,22 @@ def put_agg(c: Context, old: Any, new: Any, m: Mask, tinfo: Any) -> Any:
     return put(c, old, np.array(new) if isinstance(new, np.ndarray) else new, m, tinfo)
 
 
+def own(c: Context, x: Any, tinfo: Any) -> Any:
+    """A private full-lane copy of an array variable.
+
+    The code generator calls it where an array variable gets its value (its declaration, or
+    function entry for a parameter) when the variable is only ever used through ``a[i]``;
+    ``put_index(..., own=True)`` then updates that copy in place instead of copying the
+    whole array for every element store (insertion sorts over local arrays).
+    """
+    if isinstance(x, dict):
+        return {k: own(c, x[k], tinfo[k] if isinstance(tinfo, dict) else tinfo) for k in x}
+    x = np.asarray(x)
+    if x.ndim == tinfo:
+        return np.array(np.broadcast_to(x, (c.n,) + x.shape))
+    return np.array(x)
+
+
 def copy(x: Any) -> Any:
     """A deep copy of an aggregate value (HLSL arrays and structs are values)."""
     if isinstance(x, dict):
@@ -223,7 +239,8 @@ def index(c: Context, arr: Any, i: Any, elem_rank: int) -> Any:
         if not bool(ok):
             shape = (arr.shape[0],) + arr.shape[2:] if varying else arr.shape[1:]
             return np.zeros(shape, dtype=arr.dtype)
-        return arr[:, int(safe)] if varying else arr[int(safe)]
+        # a copy: an element read must not follow later in-place stores (see own)
+        return arr[:, int(safe)].copy() if varying else arr[int(safe)]
     if varying:
         out = arr[np.arange(arr.shape[0]), safe]
     else:
@@ -233,23 +250,40 @@ def index(c: Context, arr: Any, i: Any, elem_rank: int) -> Any:
     return out
 
 
-def put_index(c: Context, arr: Any, i: Any, new: Any, m: Mask, elem_rank: int) -> Any:
-    """``arr[i] = new`` under mask ``m``; returns the updated array (a private copy)."""
+def put_index(c: Context, arr: Any, i: Any, new: Any, m: Mask, elem_rank: int,
+              own: bool = False) -> Any:
+    """``arr[i] = new`` under mask ``m``; returns the updated array.
+
+    The result is a private copy, except with ``own=True`` (the variable holds a private
+    full-lane array made by :func:`own`), where the array is updated in place.
+    """
     if isinstance(arr, dict):
-        return {k: put_index(c, arr[k], i, new[k], m, elem_rank[k] if isinstance(elem_rank, dict) else elem_rank)
+        return {k: put_index(c, arr[k], i, new[k], m,
+                             elem_rank[k] if isinstance(elem_rank, dict) else elem_rank, own)
                 for k in arr}
-    arr = lanes(c, arr, elem_rank + 1)
-    out = np.array(arr)
+    if (own and isinstance(arr, np.ndarray) and arr.ndim == elem_rank + 2 and arr.shape[0] == c.n
+            and arr.flags.writeable):
+        out = arr
+    else:
+        out = np.array(lanes(c, arr, elem_rank + 1))
     new = np.asarray(new, dtype=out.dtype)
     i = np.asarray(i).astype(np.int64)
     size = out.shape[1]
-    rows = np.arange(c.n)
     act = active(c, m)
+    if i.ndim == 0:
+        if not 0 <= int(i) < size:
+            return out
+        if m is None:
+            out[:, int(i)] = new
+            return out
+        out[act, int(i)] = np.broadcast_to(new, (c.n,) + out.shape[2:])[act]
+        return out
     ii = np.broadcast_to(i, (c.n,))
     act = act & (ii >= 0) & (ii < size)
     if not act.any():
         return out
     newl = np.broadcast_to(new, (c.n,) + out.shape[2:])
+    rows = np.arange(c.n)
     out[rows[act], ii[act]] = newl[act]
     return out
 
