@@ -342,10 +342,11 @@ def test_two_triangles_sharing_an_edge_cover_every_pixel_exactly_once():
 # textures
 
 
-def textured_quad(dev, ctx, srv, sampler: SamplerDesc):
-    """Example4's rectangle (catalog ch2_09) as a full-target strip, tex (0,0) top-left."""
+def textured_quad(dev, ctx, srv, sampler: SamplerDesc, ps_shader: hlslpy.Shader | None = None):
+    """Example4's rectangle (catalog ch2_09) as a full-target strip, tex (0,0) top-left; the
+    book's texture shader unless ``ps_shader`` is given."""
     vs = dev.create_vertex_shader(listing("ch2_09_vs_tex_full.hlsl"))
-    ps = dev.create_pixel_shader(listing("ch2_09_ps_texture.hlsl"))
+    ps = dev.create_pixel_shader(ps_shader or listing("ch2_09_ps_texture.hlsl"))
     layout = dev.create_input_layout([
         InputElementDesc("POSITION", 0, "R32G32_FLOAT", 0, 0, PV, 0),
         InputElementDesc("COLOR", 0, "R32G32B32A32_FLOAT", 0, APPEND_ALIGNED_ELEMENT, PV, 0),

@@ -56,6 +56,7 @@ from typing import Any
 import numpy as np
 
 from ..lang import types as T
+from ..lang.usage import is_read, read_paths
 from ..runtime import sampling
 from ..runtime.resources import Sampler, TextureView
 from ..runtime.uav import RWStructuredBufferView, RWTextureView
@@ -1253,7 +1254,7 @@ class _Attr:
 
     elem: Any
     kind: str                  # "position", "front", "primid", "zero", "coverage", "linear",
-    #                            "noperspective", "constant"
+    #                            "noperspective", "constant", "unread"
     shape: tuple[int, ...] = ()
     column: int = 0            # first column in the stacked vertex-output array of its mode
     width: int = 0
@@ -1279,9 +1280,16 @@ class _PixelStage:
         widths = {"linear": 0, "noperspective": 0, "constant": 0}
         self.attrs: list[_Attr] = []
         nv = geo.nv
+        # Inputs the code never reads are not computed (a uniform zero stands in) -- except
+        # for the debugger's probe, which shows every input of the traced pixel.
+        read = read_paths(ps.shader.program) if state.probe is None else None
         for e in refl.inputs:
             sv = _sv(e)
             shape = _elem_shape(e)
+            unread = read is not None and not is_read(e, read)
+            if unread and sv in ("SV_POSITION", "SV_ISFRONTFACE"):     # rasterizer-made
+                self.attrs.append(_Attr(e, "unread", shape))
+                continue
             if sv == "SV_POSITION":
                 self.attrs.append(_Attr(e, "position", shape))
                 continue
@@ -1302,6 +1310,9 @@ class _PixelStage:
                 self.attrs.append(_Attr(e, "coverage", shape))
                 continue
             src = _link(api, f"{geo.stage} - Pixel Shader", outputs, e)
+            if unread:
+                self.attrs.append(_Attr(e, "unread", shape))
+                continue
             k = _components(e)
             mods = {m.lower() for m in getattr(e, "interpolation", ()) or ()}
             if e.component_type != "float32" or "nointerpolation" in mods:
@@ -1369,7 +1380,9 @@ class _PixelStage:
         cache: dict[str, np.ndarray] = {}
         for a in self.attrs:
             e = a.elem
-            if a.kind == "position":
+            if a.kind == "unread":
+                val = np.zeros(a.shape, _F32)           # uniform: nothing per lane to make
+            elif a.kind == "position":
                 x = np.ascontiguousarray(fr.x).reshape(-1).astype(_F32) + _F32(0.5)
                 y = np.ascontiguousarray(fr.y).reshape(-1).astype(_F32) + _F32(0.5)
                 val = np.stack([x, y, np.ascontiguousarray(fr.z).reshape(-1),
