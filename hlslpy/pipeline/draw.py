@@ -89,6 +89,7 @@ from .output_merger import (
     clamp_depth,
     early_depth_stencil,
     merge,
+    one_per_pixel,
     prepare_depth,
 )
 from .raster import (
@@ -1117,11 +1118,14 @@ class _Visibility:
             keep[:] = False
         elif keep.any():
             idx = np.flatnonzero(keep)
-            x = np.ascontiguousarray(fr.x).reshape(-1)[idx].astype(np.int64)
-            y = np.ascontiguousarray(fr.y).reshape(-1)[idx].astype(np.int64)
+            every = idx.size == keep.size                  # no gathers needed
+            x = np.ascontiguousarray(fr.x).reshape(-1)
+            y = np.ascontiguousarray(fr.y).reshape(-1)
+            x = (x if every else x[idx]).astype(np.int64)
+            y = (y if every else y[idx]).astype(np.int64)
             pix = y * width + x
             size = int(pix.max()) + 1
-            single = bool(np.bincount(pix, minlength=size).max() <= 1)   # no overdraw here
+            single = one_per_pixel(pix, size)              # no overdraw here
             if single and self.mode in ("last", "min", "max"):
                 if self.mode != "last":            # only the test against stored depth is left
                     ds = self.ds
@@ -1155,7 +1159,7 @@ class _Visibility:
 
     @staticmethod
     def _select(fr: Fragments, keep: np.ndarray) -> tuple[Fragments, np.ndarray]:
-        quads = keep.reshape(-1, 4).any(axis=1)
+        quads = keep.view(np.uint32) != 0                # a quad's 4 lanes as one word
         if quads.all():
             return fr, keep
         sub = Fragments(**{f.name: getattr(fr, f.name)[quads] for f in fields(Fragments)})
@@ -1348,17 +1352,19 @@ class _PixelStage:
 
     def _interpolate(self, values: np.ndarray, verts: np.ndarray, bary: np.ndarray) -> np.ndarray:
         """sum_k bary[:, :, k] * values[verts[:, k]] -> (4N, K) float32, in lane order."""
-        # One contiguous (N, 4) plane per component: numpy's inner loops are slow on a trailing
-        # axis of 1-4 values.  Same float32 products summed in the same order, so the same bits.
+        # One contiguous (4, N) weight plane per vertex: numpy's inner loops are slow on a
+        # trailing axis of 1-4 values, and the rasterizer's barycentrics are lane-major (V, 4, N)
+        # underneath (no copy then); only the sums go into lane order.  Same float32 products
+        # summed in the same order, so the same bits.
         nq, nk = verts.shape
-        weights = [np.ascontiguousarray(bary[:, :, k]) for k in range(nk)]
+        planes = np.ascontiguousarray(bary.transpose(2, 1, 0))
         corner = [values[verts[:, k]].T for k in range(nk)]            # (K, N) each
         out = np.empty((nq, 4, values.shape[1]), values.dtype)
         for c in range(values.shape[1]):
-            acc = weights[0] * corner[0][c][:, None]
+            acc = planes[0] * corner[0][c]
             for k in range(1, nk):
-                acc += weights[k] * corner[k][c][:, None]
-            out[:, :, c] = acc
+                acc += planes[k] * corner[k][c]
+            out[:, :, c] = acc.T
         return out.reshape(nq * 4, -1)
 
     def run(self, fr: Fragments, clipped: Any, covered: np.ndarray) -> _PSOut:

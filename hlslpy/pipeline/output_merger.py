@@ -857,13 +857,21 @@ def rasterization_layers(x: np.ndarray, y: np.ndarray, order: np.ndarray, mask: 
         yield layer
 
 
+def one_per_pixel(pix: np.ndarray, size: int | None = None) -> bool:
+    """Whether the pixel indices ``pix`` (>= 0, below ``size`` when given) are all different
+    (a scatter into a mask is cheaper than counting with bincount)."""
+    seen = np.zeros(int(pix.max()) + 1 if size is None else size, np.bool_)
+    seen[pix] = True
+    return int(np.count_nonzero(seen)) == pix.size
+
+
 def _layers(idx: np.ndarray, pix: np.ndarray,
             order: np.ndarray) -> Iterator[tuple[np.ndarray, np.ndarray]]:
     """``rasterization_layers`` of the fragments ``idx`` at pixels ``pix`` (y * width + x,
     int64, >= 0), as (indices, their pixels) per layer.  Unique pixels: one layer, no sort."""
     if idx.size == 0:
         return
-    if np.bincount(pix).max() <= 1:                        # one fragment per pixel: one layer
+    if one_per_pixel(pix):                                 # one fragment per pixel: one layer
         yield idx, pix
         return
     perm = np.lexsort((np.asarray(order)[idx], pix))       # stable: ties keep input order
@@ -1067,9 +1075,11 @@ class _ColorStage:
         if pix is None:
             pix = self.y[idx] * t.width + self.x[idx]
         if self.overwrite:                                 # apply_write_mask would take all of new
-            new = np.ascontiguousarray(encode(self.format, _rows(self.src, idx)), np.uint8)
+            sel = _every(idx, self.src.shape[0])
+            src = self.src if isinstance(sel, slice) else _rows(self.src, idx)
+            new = np.ascontiguousarray(encode(self.format, src), np.uint8)
             texels[pix] = new.view(texels.dtype).reshape(-1)
-            self.res.color_written[idx, self.slot] = True
+            self.res.color_written[sel, self.slot] = True
             return
         p = pix
         old = texels[p].view(np.uint8).reshape(idx.size, -1)
@@ -1085,6 +1095,13 @@ class _ColorStage:
         if self.record:
             self.res.color_before[self.slot][idx] = decode(self.format, old)
             self.res.color_after[self.slot][idx] = decode(self.format, merged)
+
+
+def _every(idx: np.ndarray, n: int) -> np.ndarray | slice:
+    """``idx`` or, when it holds all ``n`` fragments, the slice that indexes them without a
+    gather.  The index arrays of ``_run`` are sorted (flatnonzero, a single layer, boolean
+    selections of those) whenever they can be that long: a layer of several has fewer."""
+    return slice(None) if idx.size == n else idx
 
 
 def _rows(a: np.ndarray, idx: np.ndarray) -> np.ndarray:
@@ -1129,7 +1146,8 @@ def _run(targets: Sequence[ColorTarget | None], depth_stencil: DepthStencilTarge
     res = MergeResult._empty(n, len(ts), record, ts)
     tested = _coverage(fr, state, after_shader=color)
     idx = np.flatnonzero(tested)
-    sel_x, sel_y = np.asarray(fr.x)[idx], np.asarray(fr.y)[idx]
+    every = _every(idx, n)
+    sel_x, sel_y = np.asarray(fr.x)[every], np.asarray(fr.y)[every]
     if size is None:
         height, width = (int(fr.y.max()) + 1, int(fr.x.max()) + 1) if n else (1, 1)
     else:
@@ -1157,15 +1175,15 @@ def _run(targets: Sequence[ColorTarget | None], depth_stencil: DepthStencilTarge
                                       state, res, record))
 
     for k, (lidx, lpix) in enumerate(_layers(idx, pix, fr.order)):
-        res.layer[lidx] = k
+        res.layer[_every(lidx, n)] = k
         if ds_stage is not None:
             ok = ds_stage.run(lidx, lpix)
             good, gpix = lidx[ok], lpix[ok]
         else:
-            res.depth_passed[lidx] = True
-            res.stencil_passed[lidx] = True
+            res.depth_passed[_every(lidx, n)] = True
+            res.stencil_passed[_every(lidx, n)] = True
             good, gpix = lidx, lpix
-        res.passed[good] = True
+        res.passed[_every(good, n)] = True
         for stage in stages:
             stage.run(good, gpix)
     res.written[:] = res.color_written.any(axis=1)
