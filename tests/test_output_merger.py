@@ -1113,7 +1113,8 @@ def test_pixel_fragments_from_rasterizer_quads():
 # --------------------------------------------------------------------------------------------
 
 
-def _fast_case(seed: int, fmt: str, ds_fmt: str | None, dup: bool, fortran: bool):
+def _fast_case(seed: int, fmt: str, ds_fmt: str | None, dup: bool, fortran: bool,
+               every: bool = False):
     rng = np.random.default_rng(seed)
     w, h, n = 7, 5, 60
     if dup:
@@ -1125,7 +1126,7 @@ def _fast_case(seed: int, fmt: str, ds_fmt: str | None, dup: bool, fortran: bool
     if fortran:
         colors = np.asfortranarray(colors)
     fr = PixelFragments(x=x, y=y, z=rng.uniform(0, 1, n).astype(F32),
-                        covered=rng.uniform(size=n) < 0.9, colors=[colors])
+                        covered=(rng.uniform(size=n) < 0.9) | every, colors=[colors])
     t = ColorTarget.create(fmt, w, h, (0.25, 0.5, 0.75, 1.0))
     if "UNORM" in fmt:                                  # random bytes; float ones may be NaN
         t.data[...] = rng.integers(0, 256, t.data.shape, dtype=np.uint8)
@@ -1143,11 +1144,12 @@ def _fast_case(seed: int, fmt: str, ds_fmt: str | None, dup: bool, fortran: bool
 @pytest.mark.parametrize("fortran", [False, True])
 @pytest.mark.parametrize("depth", [DepthStencilDesc(), NO_DEPTH,
                                    DepthStencilDesc(depth_func="GREATER_EQUAL")])
-def test_fast_paths_match_recording_path(fmt, ds_fmt, dup, fortran, depth):
+@pytest.mark.parametrize("every", [False, True])        # True: every fragment covered, no gathers
+def test_fast_paths_match_recording_path(fmt, ds_fmt, dup, fortran, depth, every):
     state = OutputMergerState(depth_stencil=depth)
     outs = []
     for record in (False, True):                        # record=True takes the general path
-        fr, t, ds = _fast_case(7, fmt, ds_fmt, dup, fortran)
+        fr, t, ds = _fast_case(7, fmt, ds_fmt, dup, fortran, every)
         res = merge([t], ds, fr, state, record=record)
         outs.append((t.data.copy(), None if ds is None else ds.depth.copy(), res))
     (d0, z0, r0), (d1, z1, r1) = outs
