@@ -1059,6 +1059,17 @@ def test_clear_render_target_converts_per_format():
     assert (t.data == 255).all()
 
 
+@pytest.mark.parametrize("fmt", ["R8_UNORM", "R8G8_UNORM", "R16G16B16A16_FLOAT", "R32G32B32_FLOAT",
+                                 "R32G32B32A32_FLOAT", "B8G8R8A8_UNORM_SRGB"])
+def test_clear_fills_every_texel_with_the_encoded_colour(fmt):
+    # The word-per-texel fill equals the texel broadcast over the target, for 1- to 16-byte texels.
+    color = (0.3, 0.6, 0.9, 0.5)
+    t = ColorTarget.create(fmt, 5, 3)
+    clear_render_target(t, color)
+    texel = encode(fmt, np.asarray(color, F32)[None, :])[0]
+    assert np.array_equal(t.data, np.broadcast_to(texel, t.data.shape))
+
+
 def test_clear_depth_stencil_flags_and_range():
     ds = DepthStencilTarget.create("D24_UNORM_S8_UINT", 2, 1, depth=0.25, stencil=9)
     clear_depth_stencil(ds, ClearFlag.STENCIL, depth=1.0, stencil=0x1FF)

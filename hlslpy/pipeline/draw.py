@@ -1358,12 +1358,13 @@ class _PixelStage:
         # summed in the same order, so the same bits.
         nq, nk = verts.shape
         planes = np.ascontiguousarray(bary.transpose(2, 1, 0))
-        corner = [values[verts[:, k]].T for k in range(nk)]            # (K, N) each
+        at = [np.ascontiguousarray(verts[:, k]) for k in range(nk)]
+        columns = np.ascontiguousarray(values.T)                       # (K, vertices)
         out = np.empty((nq, 4, values.shape[1]), values.dtype)
         for c in range(values.shape[1]):
-            acc = planes[0] * corner[0][c]
+            acc = planes[0] * columns[c].take(at[0])
             for k in range(1, nk):
-                acc += planes[k] * corner[k][c]
+                acc += planes[k] * columns[c].take(at[k])
             out[:, :, c] = acc.T
         return out.reshape(nq * 4, -1)
 

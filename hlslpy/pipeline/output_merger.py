@@ -814,7 +814,12 @@ def clear_render_target(target: ColorTarget, color: Sequence[float]) -> ColorTar
         vals: np.ndarray = t.astype(np.int64)[None, :]
     else:
         vals = c[None, :]
-    target.data[...] = encode(target.format, vals)[0]
+    texel = np.ascontiguousarray(encode(target.format, vals)[0])
+    if target.data.flags.c_contiguous and texel.size in _TEXEL_WORDS:
+        words = _texel_view(target.data)               # one word per texel: a fast fill
+        words[...] = texel.view(words.dtype)[0]
+    else:
+        target.data[...] = texel
     return target
 
 
