@@ -95,6 +95,7 @@ from .output_merger import (
 from .raster import (
     Fragments,
     depth_bias,
+    line_mode,
     max_depth_slope,
     rasterize_lines,
     rasterize_points,
@@ -786,7 +787,7 @@ def _clamp_fragment_depth(pf: PixelFragments, depth_range: tuple[np.ndarray, np.
 
 
 def _take_quads(fr: Fragments, idx: Any) -> Fragments:
-    return Fragments(**{f.name: getattr(fr, f.name)[idx] for f in fields(Fragments)})
+    return fr.take(idx)
 
 
 def _raster_group(geo: _Geometry, sel: np.ndarray | None, vp: Viewport, rs: RasterizerDesc,
@@ -825,7 +826,9 @@ def _raster_group(geo: _Geometry, sel: np.ndarray | None, vp: Viewport, rs: Rast
         clipped = clip_lines(pos, viewport=vp, depth_clip=rs.depth_clip_enable)
         frags = iter([rasterize_lines(viewport_transform(clipped.pos, vp), width=width,
                                       height=height, scissor=scissor,
-                                      viewport_rect=vp.scissor_rect())])
+                                      viewport_rect=vp.scissor_rect(),
+                                      mode=line_mode(rs.multisample_enable,
+                                                     rs.antialiased_line_enable))])
     else:
         clipped = clip_points(pos[:, 0], depth_clip=rs.depth_clip_enable)
         frags = iter([rasterize_points(viewport_transform(clipped.pos, vp), width=width,
@@ -863,7 +866,8 @@ def _wireframe_chunks(clipped: ClippedTriangles, screen: np.ndarray, width: int,
             screen[t0:t1], width=width, height=height, cull=cull,
             front_counter_clockwise=rs.front_counter_clockwise, scissor=scissor,
             viewport_rect=viewport_rect, bias=None if bias is None else bias[t0:t1],
-            skip_edges=new_edges[t0:t1])
+            skip_edges=new_edges[t0:t1],
+            mode=line_mode(rs.multisample_enable, rs.antialiased_line_enable))
         if len(fr):
             yield replace(fr, prim=np.asarray(fr.prim) + t0)
 
@@ -1162,8 +1166,7 @@ class _Visibility:
         quads = keep.view(np.uint32) != 0                # a quad's 4 lanes as one word
         if quads.all():
             return fr, keep
-        sub = Fragments(**{f.name: getattr(fr, f.name)[quads] for f in fields(Fragments)})
-        return sub, keep.reshape(-1, 4)[quads].reshape(-1)
+        return fr.take(quads), keep.reshape(-1, 4)[quads].reshape(-1)
 
 
 def _ds_key(dsv: DepthStencilView) -> Any:
@@ -1439,6 +1442,13 @@ class _PixelStage:
                 depth = np.fmin(v.reshape(n).astype(_F32), z)
             elif sv == "SV_COVERAGE":
                 coverage = v.reshape(n).astype(np.uint32)
+        if fr.alpha is not None and colors and colors[0] is not None and colors[0].shape[1] == 4 \
+                and colors[0].dtype == _F32:
+            # 3.4.4: alpha-antialiased lines multiply their coverage into o0.a (with fewer
+            # components or an integer o0 the spec leaves the result undefined: unchanged here)
+            o0 = np.array(colors[0], _F32)
+            o0[:, 3] *= np.ascontiguousarray(fr.alpha).reshape(-1)
+            colors[0] = o0
         while colors and colors[-1] is None:
             colors.pop()
         disc = outs.get("discarded")

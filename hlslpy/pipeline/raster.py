@@ -1,4 +1,4 @@
-"""Rasterization of the reference pipeline: triangles, aliased lines and points into 2x2 quads.
+"""Rasterization of the reference pipeline: triangles, lines and points into 2x2 quads.
 
 D3D11.3 functional spec rules implemented here:
 
@@ -14,8 +14,11 @@ D3D11.3 functional spec rules implemented here:
   and, covering no sample, produce nothing.
 * §15.12 IsFrontFace per primitive; lines and points are always front facing.
 * §15.13 wireframe: triangles culled as triangles, drawn as their edges with the line rules.
-* §3.4.3 aliased lines (the diamond-exit rule) and §3.4.6 points (a 1x1 square made of two
-  triangles, so exactly one pixel under the top-left rule).
+* §3.4.3 aliased lines (the diamond-exit rule), §3.4.4 alpha-antialiased lines (pixel coverage
+  of a 1-wide rectangle, multiplied into o0.a), §3.4.5 quadrilateral lines (a 1.4-wide
+  rectangle drawn as two triangles), chosen by MultisampleEnable/AntialiasedLineEnable
+  (§15.14.1, line_mode); §3.4.6 points (a 1x1 square made of two triangles, so exactly one
+  pixel under the top-left rule).
 * §15.6 / §15.7 implicit viewport scissor, scissor rectangle and render-target bounds: pixels
   outside them are never covered, but the quad that holds them still runs (helper lanes).
 * §3.5.7 / §16.2 the pixel shader runs in 2x2 quads: every quad with at least one covered lane
@@ -41,7 +44,9 @@ import numpy as np
 __all__ = [
     "SUBPIXEL_BITS",
     "Fragments",
+    "LINE_MODES",
     "depth_bias",
+    "line_mode",
     "max_depth_slope",
     "rasterize_lines",
     "rasterize_points",
@@ -79,6 +84,8 @@ class Fragments:
     bary_screen: (N, 4, V) float32  screen-space barycentrics (``noperspective`` attributes).
     z:           (N, 4) float32     SV_Position.z: screen-space interpolated z (with depth bias).
     w:           (N, 4) float32     SV_Position.w = 1 / (interpolated 1/w).
+    alpha:       (N, 4) float32 or None  alpha-antialiased lines only (§3.4.4): the coverage of
+                 each lane's pixel, multiplied into the pixel shader's o0.a.
 
     V is 3 for triangles, 2 for lines, 1 for points.  Helper lanes carry extrapolated values.
     The arrays are read-only and may be strided views (the rasterizer computes lane-major);
@@ -96,10 +103,13 @@ class Fragments:
     bary_screen: np.ndarray
     z: np.ndarray
     w: np.ndarray
+    alpha: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         for f in fields(self):
             a = getattr(self, f.name)
+            if a is None and f.name == "alpha":
+                continue
             if not isinstance(a, np.ndarray):
                 raise ValueError(f"Fragments.{f.name} must be a numpy array, got {type(a).__name__}")
             if a.flags.writeable:
@@ -117,6 +127,11 @@ class Fragments:
     @property
     def num_covered(self) -> int:
         return int(np.count_nonzero(self.coverage))
+
+    def take(self, quads: np.ndarray | slice) -> Fragments:
+        """The quads ``quads`` (indices, a boolean mask or a slice), in that order."""
+        return Fragments(**{f.name: None if (a := getattr(self, f.name)) is None else a[quads]
+                            for f in fields(Fragments)})
 
     @staticmethod
     def empty(vertices: int) -> Fragments:
@@ -136,7 +151,8 @@ class Fragments:
             return Fragments.empty(vertices)
         if len(parts) == 1:
             return parts[0]
-        return Fragments(**{f.name: np.concatenate([getattr(p, f.name) for p in parts])
+        return Fragments(**{f.name: None if getattr(parts[0], f.name) is None
+                            else np.concatenate([getattr(p, f.name) for p in parts])
                             for f in fields(Fragments)})
 
 
@@ -641,7 +657,7 @@ def depth_bias(
 
 
 # --------------------------------------------------------------------------------------------
-# Lines (§3.4.3 aliased lines, the diamond-exit rule)
+# Lines (§3.4.3 aliased, §3.4.4 alpha-antialiased, §3.4.5 quadrilateral)
 # --------------------------------------------------------------------------------------------
 
 def _in_diamond(px: np.ndarray, py: np.ndarray, x: np.ndarray, y: np.ndarray,
@@ -726,20 +742,45 @@ def _group_quads(prim_of_px: np.ndarray, px: np.ndarray, py: np.ndarray, rect: R
     quad_x = ((keys % qw) * 2).astype(np.int32)
     quad_y = (((keys // qw) % qh) * 2).astype(np.int32)
     prim = keys // (qw * qh)
-    return prim, quad_x, quad_y, cov
+    return prim, quad_x, quad_y, cov, inv
+
+
+LINE_MODES = ("aliased", "alpha_antialiased", "quadrilateral")
+QUADRILATERAL_LINE_WIDTH = 1.4        # D3D11_MULTISAMPLE_ANTIALIAS_LINE_WIDTH (§3.4.5)
+ALPHA_LINE_WIDTH = 1.0                # §3.4.4: "in D3D11 width is only 1.0f"
+
+
+def line_mode(multisample_enable: bool, antialiased_line_enable: bool) -> str:
+    """The line algorithm the rasterizer state selects (§15.14.1): MultisampleEnable TRUE gives
+    quadrilateral lines whatever AntialiasedLineEnable says; otherwise AntialiasedLineEnable
+    chooses alpha-antialiased over aliased lines."""
+    if multisample_enable:
+        return "quadrilateral"
+    return "alpha_antialiased" if antialiased_line_enable else "aliased"
 
 
 def rasterize_lines(screen: np.ndarray, *, width: int, height: int, scissor: Rect | None = None,
-                    viewport_rect: Rect | None = None) -> Fragments:
-    """Rasterize aliased lines (Q, 2, 4) = [x, y, z, 1/w] with the diamond-exit rule (§3.4.3).
+                    viewport_rect: Rect | None = None, mode: str = "aliased") -> Fragments:
+    """Rasterize lines (Q, 2, 4) = [x, y, z, 1/w] with the algorithm ``mode`` (see
+    ``line_mode``; sample count 1):
 
-    "A line covers a pixel if the line exits the pixel's diamond test area when traveling along
-    the line from the start towards the end": the segment meets the diamond and the end point is
-    not inside it.  Endpoints are snapped to 16.8 first (§3.4.1); zero-length lines draw nothing.
-    Lines also run in 2x2 quads (§3.5.7).  Attributes vary along the line only: the screen-space
-    parameter of a lane is the projection of its pixel centre on the (snapped) segment.
-    IsFrontFace is TRUE (§15.12); depth bias does not apply to lines (§15.10).
+    * "aliased" (§3.4.3), the diamond-exit rule: "A line covers a pixel if the line exits the
+      pixel's diamond test area when traveling along the line from the start towards the end":
+      the segment meets the diamond and the end point is not inside it.  Endpoints are snapped
+      to 16.8 first (§3.4.1); zero-length lines draw nothing.
+    * "quadrilateral" (§3.4.5): a rectangle 1.4 wide with the endpoints at the middle of its
+      ends, "drawn with triangles" — see ``_quadrilateral_pixels``; a quad the diagonal
+      crosses is one quad of the line (the rectangle is one primitive).
+    * "alpha_antialiased" (§3.4.4): a rectangle 1.0 wide; each pixel's coverage goes to
+      ``Fragments.alpha`` — see ``_alpha_lines``.
+
+    Lines run in 2x2 quads (§3.5.7).  Attributes vary along the line only, constant across it
+    (§15.14.1; §3.4.5 duplicates each end's attributes at its two corners): in every mode the
+    screen-space parameter of a lane is the projection of its pixel centre on the snapped
+    segment.  IsFrontFace is TRUE (§15.12); depth bias does not apply to lines (§15.10).
     """
+    if mode not in LINE_MODES:
+        raise ValueError(f"mode must be one of {LINE_MODES}, got {mode!r}")
     scr = _check_screen(screen, 2, "line")
     rect = _clip_rect(width, height, scissor, viewport_rect)
     if rect[0] >= rect[2] or rect[1] >= rect[3] or scr.shape[0] == 0:
@@ -752,19 +793,28 @@ def rasterize_lines(screen: np.ndarray, *, width: int, height: int, scissor: Rec
         return Fragments.empty(2)
     x0, y0, x1, y1 = xs[keep, 0], ys[keep, 0], xs[keep, 1], ys[keep, 1]
     ymaj = np.abs(dy[keep]) > np.abs(dx[keep])      # x-major: -1 <= slope <= 1
-
-    line, px, py = _lines_candidates(x0, y0, x1, y1, ymaj, rect)
-    cx0, cy0, cx1, cy1 = rect
-    inside = (px >= cx0) & (px < cx1) & (py >= cy0) & (py < cy1)
-    line, px, py = line[inside], px[inside], py[inside]
-    a0, b0, a1, b1, ym = x0[line], y0[line], x1[line], y1[line], ymaj[line]
-    lit = ~_in_diamond(px, py, a1, b1, ym) & (
-        _in_diamond(px, py, a0, b0, ym) | _diagonal_hit(px, py, a0, b0, a1, b1, ym))
-    line, px, py = line[lit], px[lit], py[lit]
+    if mode == "alpha_antialiased":
+        line, px, py, alpha = _alpha_lines(x0, y0, x1, y1, ymaj, rect)
+    elif mode == "quadrilateral":
+        line, px, py = _quadrilateral_pixels(scr[keep], width, height, scissor, viewport_rect)
+        alpha = None
+    else:
+        line, px, py = _lines_candidates(x0, y0, x1, y1, ymaj, rect)
+        cx0, cy0, cx1, cy1 = rect
+        inside = (px >= cx0) & (px < cx1) & (py >= cy0) & (py < cy1)
+        line, px, py = line[inside], px[inside], py[inside]
+        a0, b0, a1, b1, ym = x0[line], y0[line], x1[line], y1[line], ymaj[line]
+        lit = ~_in_diamond(px, py, a1, b1, ym) & (
+            _in_diamond(px, py, a0, b0, ym) | _diagonal_hit(px, py, a0, b0, a1, b1, ym))
+        line, px, py, alpha = line[lit], px[lit], py[lit], None
     if line.size == 0:
         return Fragments.empty(2)
     # Candidates may repeat (a start-point pixel is often also a diagonal one); quads dedupe.
-    li, quad_x, quad_y, cov = _group_quads(line, px, py, rect)
+    li, quad_x, quad_y, cov, inv = _group_quads(line, px, py, rect)
+    lane_alpha = None
+    if alpha is not None:                          # alpha-line pixels are unique per line
+        lane_alpha = np.zeros((li.size, 4), _F32)
+        lane_alpha[inv, (py & 1) * 2 + (px & 1)] = alpha
 
     lx, ly = _lanes_xy(quad_x, quad_y)
     cxf = _ONE * lx.T.astype(_I64) + _HALF                              # (4, N) lane-major
@@ -783,7 +833,131 @@ def rasterize_lines(screen: np.ndarray, *, width: int, height: int, scissor: Rec
     cov = _readonly(cov)
     return Fragments(prim=src.astype(_I64), quad_x=quad_x, quad_y=quad_y, x=lx, y=ly,
                      coverage=cov, front_face=np.ones(src.size, dtype=bool), bary=bary,
-                     bary_screen=bary_screen, z=z, w=w)
+                     bary_screen=bary_screen, z=z, w=w, alpha=lane_alpha)
+
+
+# Rectangle corners of a quadrilateral line: (end, side) of c0..c3 = p0 + h, p0 - h, p1 - h,
+# p1 + h (h the half-width normal), and the two triangles c0 c1 c2, c0 c2 c3 over them.
+_QUAD_END = np.array([0, 0, 1, 1])
+_QUAD_SIDE = np.array([1.0, -1.0, -1.0, 1.0])
+_QUAD_TRIS = np.array([[0, 1, 2], [0, 2, 3]])
+
+
+def _quadrilateral_pixels(scr: np.ndarray, width: int, height: int, scissor: Rect | None,
+                          viewport_rect: Rect | None):
+    """§3.4.5 quadrilateral lines: "take 2 endpoints and turn them into a simple rectangle with
+    width 1.4, drawn with triangles."  The corners are computed from the unsnapped float32
+    endpoints (float64 arithmetic, rounded to float32) and snapped like any triangle vertex
+    (§3.4.1: snapping follows primitive expansion); the triangles c0 c1 c2 and c0 c2 c3 follow
+    the triangle rules, top-left rule included (§3.4.2), so together they cover each pixel
+    centre inside the rectangle once.  Returns (line, px, py) of the covered pixels."""
+    p = scr[:, :, :2].astype(np.float64)
+    d = p[:, 1] - p[:, 0]
+    half = (0.5 * QUADRILATERAL_LINE_WIDTH / np.hypot(d[:, 0], d[:, 1]))[:, None] \
+        * np.stack([-d[:, 1], d[:, 0]], 1)
+    corners = np.zeros((scr.shape[0], 4, 4), _F32)
+    corners[:, :, :2] = p[:, _QUAD_END] + _QUAD_SIDE[None, :, None] * half[:, None, :]
+    corners[:, :, 2:] = (0.5, 1.0)                     # coverage only: z and w do not matter
+    fr = rasterize_triangles(corners[:, _QUAD_TRIS].reshape(-1, 3, 4), width=width,
+                             height=height, cull="none", scissor=scissor,
+                             viewport_rect=viewport_rect)
+    cov = np.asarray(fr.coverage)
+    line = np.broadcast_to((np.asarray(fr.prim) // 2)[:, None], cov.shape)[cov]
+    return line, np.asarray(fr.x)[cov].astype(_I64), np.asarray(fr.y)[cov].astype(_I64)
+
+
+def _alpha_lines(x0, y0, x1, y1, ymaj, rect: Rect):
+    """§3.4.4 alpha-antialiased lines: "a rectangle, with the line's two vertices centered on
+    two opposite 'ends' of the rectangle, and the other two edges separated by a width (in
+    D3D11 width is only 1.0f)"; the coverage of each pixel by it is "estimated by some
+    algorithm" the spec leaves to the implementation.  The rule chosen here: the coverage is
+    the exact area of the pixel's unit square inside the rectangle (a box filter, so a line's
+    total contribution equals its area whatever its direction — one of the properties §3.4.4
+    asks for), built on the snapped endpoints, computed in float64 and rounded to float32;
+    pixels with coverage 0 are not drawn.  The reference kernel of the spec is wider (3x3),
+    so lines here look sharper than the diagram's.
+
+    Returns (line, px, py, coverage) for the covered pixels inside ``rect``, unique per line."""
+    f = float(_ONE)
+    ax, ay, bx, by = x0 / f, y0 / f, x1 / f, y1 / f
+    # Candidates: per column (x-major) or row (y-major) touched by the rectangle, the pixels
+    # within 2 of the line there: across one column the rectangle spans at most
+    # |slope| + width / cos <= 1 + sqrt(2) pixels around the line's centre value.
+    m0, m1 = np.where(ymaj, ay, ax), np.where(ymaj, by, bx)
+    n0, n1 = np.where(ymaj, ax, ay), np.where(ymaj, bx, by)
+    reach = 0.5 * ALPHA_LINE_WIDTH
+    lo = np.floor(np.minimum(m0, m1) - reach).astype(_I64)
+    hi = np.floor(np.maximum(m0, m1) + reach).astype(_I64)
+    cnt = hi - lo + 1
+    line = np.repeat(np.arange(x0.size), cnt)
+    major = lo[line] + (np.arange(line.size) - np.repeat(np.cumsum(cnt) - cnt, cnt))
+    slope = ((n1 - n0) / (m1 - m0))[line]
+    centre = n0[line] + (major + 0.5 - m0[line]) * slope
+    minor = np.floor(centre).astype(_I64)[:, None] + np.arange(-2, 3)
+    line = np.repeat(line, 5)
+    major = np.repeat(major, 5)
+    minor = minor.reshape(-1)
+    ym = ymaj[line]
+    px, py = np.where(ym, minor, major), np.where(ym, major, minor)
+    cx0, cy0, cx1, cy1 = rect
+    inside = (px >= cx0) & (px < cx1) & (py >= cy0) & (py < cy1)
+    line, px, py = line[inside], px[inside], py[inside]
+    cover = _rectangle_coverage(px, py, ax[line], ay[line], bx[line], by[line],
+                                ALPHA_LINE_WIDTH).astype(_F32)
+    hit = cover > 0
+    return line[hit], px[hit], py[hit], cover[hit]
+
+
+def _rectangle_coverage(px: np.ndarray, py: np.ndarray, ax: np.ndarray, ay: np.ndarray,
+                        bx: np.ndarray, by: np.ndarray, width: float) -> np.ndarray:
+    """Area of the unit square [px, px+1] x [py, py+1] inside the rectangle of ``width`` whose
+    centre line runs from (ax, ay) to (bx, by) (float64, pixel units; length > 0): the square,
+    in the line's frame (u along, v across, a rotation, so areas are kept), clipped to
+    0 <= u <= length and |v| <= width / 2 (Sutherland-Hodgman, all candidates at once), then
+    the shoelace formula."""
+    dx, dy = bx - ax, by - ay
+    length = np.hypot(dx, dy)
+    cs, sn = dx / length, dy / length
+    sx = px[:, None] + np.array([0.0, 1.0, 1.0, 0.0]) - ax[:, None]      # (M, 4) corners
+    sy = py[:, None] + np.array([0.0, 0.0, 1.0, 1.0]) - ay[:, None]
+    poly = np.stack([sx * cs[:, None] + sy * sn[:, None],
+                     -sx * sn[:, None] + sy * cs[:, None]], axis=2)      # (M, 4, 2) in (u, v)
+    count = np.full(px.size, 4)
+    h = 0.5 * width
+    with np.errstate(all="ignore"):            # slots past a polygon's count hold junk
+        for axis, sign, limit in ((0, -1.0, np.zeros_like(length)), (0, 1.0, length),
+                                  (1, -1.0, np.full_like(length, h)),
+                                  (1, 1.0, np.full_like(length, h))):
+            poly, count = _clip_half_plane(poly, count, axis, sign, limit)
+        nxt = np.roll(poly, -1, axis=1)
+        valid = np.arange(poly.shape[1])[None, :] < count[:, None]
+        # close each polygon: the last valid vertex pairs with vertex 0
+        nxt[np.arange(px.size), np.maximum(count - 1, 0)] = poly[:, 0]
+        cross = poly[:, :, 0] * nxt[:, :, 1] - nxt[:, :, 0] * poly[:, :, 1]
+    return np.clip(0.5 * np.abs(np.where(valid, cross, 0.0).sum(axis=1)), 0.0, 1.0)
+
+
+def _clip_half_plane(poly: np.ndarray, count: np.ndarray, axis: int, sign: float,
+                     limit: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Clip convex polygons (M, V, 2) with ``count`` vertices each to sign * p[axis] <= limit
+    (limit (M,); for sign -1 that is p[axis] >= -limit).  Returns (M, 2V, 2) and the counts."""
+    m, v = poly.shape[:2]
+    idx = np.arange(v)
+    valid = idx[None, :] < count[:, None]
+    nxt_i = np.where(idx[None, :] + 1 < count[:, None], idx[None, :] + 1, 0)
+    nxt = np.take_along_axis(poly, nxt_i[:, :, None], axis=1)
+    d = sign * poly[:, :, axis] - limit[:, None]
+    dn = sign * nxt[:, :, axis] - limit[:, None]
+    keep = valid & (d <= 0)
+    cross = valid & ((d < 0) & (dn > 0) | (d > 0) & (dn < 0))
+    t = d / (d - dn)
+    inter = poly + t[:, :, None] * (nxt - poly)
+    out = np.stack([poly, inter], axis=2).reshape(m, 2 * v, 2)
+    ok = np.stack([keep, cross], axis=2).reshape(m, 2 * v)
+    order = np.argsort(~ok, axis=1, kind="stable")                      # valid vertices first
+    counts = ok.sum(axis=1)
+    size = max(int(counts.max(initial=0)), 1)
+    return np.take_along_axis(out, order[:, :size, None], axis=1), counts
 
 
 # --------------------------------------------------------------------------------------------
@@ -796,13 +970,14 @@ _EDGES = np.array([[0, 1], [1, 2], [2, 0]])
 def rasterize_wireframe(screen: np.ndarray, *, width: int, height: int, cull: str = "back",
                         front_counter_clockwise: bool = False, scissor: Rect | None = None,
                         viewport_rect: Rect | None = None, bias: np.ndarray | None = None,
-                        skip_edges: np.ndarray | None = None) -> Fragments:
+                        skip_edges: np.ndarray | None = None, mode: str = "aliased") -> Fragments:
     """Rasterize triangles (Q, 3, 4) = [x, y, z, 1/w] in wireframe fill mode (§15.13).
 
     Culling and IsFrontFace are decided on the triangle as in solid mode (§15.11, §15.12: the
     snapped winding; §15.11.1 zero-area triangles are back facing, so drawn unless culled).  Each surviving triangle is then
-    drawn as its three edges v0->v1, v1->v2, v2->v0 with the aliased line rules (§3.4.3), in
-    that order, so an edge shared by two triangles is drawn by both.  A lane's barycentrics
+    drawn as its three edges v0->v1, v1->v2, v2->v0 with the rules of the line ``mode``
+    (rasterize_lines; §15.13: "using line rasterization rules for whatever line mode is
+    currently set"), in that order, so an edge shared by two triangles is drawn by both.  A lane's barycentrics
     are the line's, mapped onto the triangle's two edge vertices (the third weighs 0), so
     attributes, z (with the triangle's depth bias, §15.10) and w vary along the edge only.
     ``skip_edges`` (Q, 3) bool marks edges v0v1, v1v2, v2v0 not to draw (those the clipper made).
@@ -829,7 +1004,7 @@ def rasterize_wireframe(screen: np.ndarray, *, width: int, height: int, cull: st
         draw = ~np.asarray(skip_edges, bool)[tri].reshape(-1)
         lines, edge_id, tri_of_line = lines[draw], edge_id[draw], tri_of_line[draw]
     fr = rasterize_lines(lines, width=width, height=height, scissor=scissor,
-                         viewport_rect=viewport_rect)
+                         viewport_rect=viewport_rect, mode=mode)
     n = len(fr)
     if n == 0:
         return Fragments.empty(3)
@@ -846,7 +1021,8 @@ def rasterize_wireframe(screen: np.ndarray, *, width: int, height: int, cull: st
     prim = tri_of_line[li].astype(_I64)
     return Fragments(prim=prim, quad_x=fr.quad_x, quad_y=fr.quad_y, x=fr.x, y=fr.y,
                      coverage=fr.coverage, front_face=front[prim], bary=widen(np.asarray(fr.bary)),
-                     bary_screen=widen(np.asarray(fr.bary_screen)), z=fr.z, w=fr.w)
+                     bary_screen=widen(np.asarray(fr.bary_screen)), z=fr.z, w=fr.w,
+                     alpha=fr.alpha)
 
 
 # --------------------------------------------------------------------------------------------
