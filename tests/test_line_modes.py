@@ -207,6 +207,17 @@ def test_3_4_4_diagonal_alpha_line_total_coverage_is_its_area():
     assert img[10, 12] == 0
 
 
+def test_3_4_4_long_alpha_lines_from_outside_the_target_cover_only_the_target():
+    # a line across a 16x16 target from far outside: the part inside, row 5 fully covered
+    fr = rasterize_lines(lines_of(((-3000.0, 5.5), (4000.0, 5.5))), width=16, height=16,
+                         mode=ALPHA)
+    img = coverage_image(fr, 16, 16)
+    expect = np.zeros((16, 16))
+    expect[5] = 1.0
+    np.testing.assert_array_equal(img, expect)
+    assert len(fr) == 8                                   # only the quads of the target
+
+
 def test_3_4_4_endpoints_end_the_rectangle_and_attributes_vary_along_the_line():
     scr = lines_of(((2.0, 5.5), (6.0, 5.5)), z=(0.0, 0.8))
     fr = rasterize_lines(scr, width=16, height=16, mode=ALPHA)

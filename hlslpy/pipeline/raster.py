@@ -886,9 +886,11 @@ def _alpha_lines(x0, y0, x1, y1, ymaj, rect: Rect):
     m0, m1 = np.where(ymaj, ay, ax), np.where(ymaj, by, bx)
     n0, n1 = np.where(ymaj, ax, ay), np.where(ymaj, bx, by)
     reach = 0.5 * ALPHA_LINE_WIDTH
-    lo = np.floor(np.minimum(m0, m1) - reach).astype(_I64)
-    hi = np.floor(np.maximum(m0, m1) + reach).astype(_I64)
-    cnt = hi - lo + 1
+    lo = np.maximum(np.floor(np.minimum(m0, m1) - reach).astype(_I64),
+                    np.where(ymaj, rect[1], rect[0]))
+    hi = np.minimum(np.floor(np.maximum(m0, m1) + reach).astype(_I64),
+                    np.where(ymaj, rect[3], rect[2]) - 1)
+    cnt = np.maximum(hi - lo + 1, 0)
     line = np.repeat(np.arange(x0.size), cnt)
     major = lo[line] + (np.arange(line.size) - np.repeat(np.cumsum(cnt) - cnt, cnt))
     slope = ((n1 - n0) / (m1 - m0))[line]
