@@ -1385,7 +1385,7 @@ class _PixelStage:
         else:                                               # points: the vertex's own values
             src = clipped.source[q]
             lin = nop = np.ones((nq, 4, 1), _F32)
-        verts = self.local[src]
+        verts = np.take(self.local, src, axis=0)                  # (N, V): faster than [src]
         inputs: dict[str, Any] = {}
         cache: dict[str, np.ndarray] = {}
         for a in self.attrs:
@@ -1428,7 +1428,6 @@ class _PixelStage:
                                live=covered if self.has_uavs else None)
         colors: list[np.ndarray | None] = [None] * RENDER_TARGET_SLOTS
         depth = coverage = None
-        z = np.ascontiguousarray(fr.z).reshape(-1)
         for e in self.outputs:
             sv = _sv(e)
             v = np.asarray(_output_value(outs, e))
@@ -1437,9 +1436,9 @@ class _PixelStage:
             elif sv == "SV_DEPTH":
                 depth = v.reshape(n).astype(_F32)
             elif sv == "SV_DEPTHGREATEREQUAL":        # 16.9.3.1: max with the rasterizer depth
-                depth = np.fmax(v.reshape(n).astype(_F32), z)
+                depth = np.fmax(v.reshape(n).astype(_F32), np.ascontiguousarray(fr.z).reshape(-1))
             elif sv == "SV_DEPTHLESSEQUAL":
-                depth = np.fmin(v.reshape(n).astype(_F32), z)
+                depth = np.fmin(v.reshape(n).astype(_F32), np.ascontiguousarray(fr.z).reshape(-1))
             elif sv == "SV_COVERAGE":
                 coverage = v.reshape(n).astype(np.uint32)
         if fr.alpha is not None and colors and colors[0] is not None and colors[0].shape[1] == 4 \
