@@ -9,8 +9,10 @@
 2. A full-screen textured quad at 1280x720: ch2_09_vs_tex_full.hlsl + ch2_09_ps_texture.hlsl,
    a 512x512 mipmapped texture, trilinear WRAP sampler (Sect. 2.9), triangle strip.
 
-Reports the best and median seconds per frame (clear + draw) and the peak memory the frame
-allocates (tracemalloc), then, with --profile, where the time of one frame goes.
+Reports the best and median seconds per frame (clear + draw), the best CPU time of the process
+per frame (on a machine shared with other work the wall-clock figures include waiting for a
+core; the CPU time mostly does not), and the peak memory the frame allocates (tracemalloc),
+then, with --profile, where the time of one frame goes.
 
 Where lavapipe works (tests/differential/vulkan_ref.py: missing() is None), the same two frames
 are also built as scene files (hlslpy.scene.parse) and timed on both renderers side by side,
@@ -158,19 +160,20 @@ def quad_scene():
 def measure(name: str, make, repeat: int = 7, profile: bool = False) -> None:
     frame, ctx, rt = make()
     frame()                                          # compile, warm caches
-    times = []
+    times, cpu = [], []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         frame()
         times.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
     tracemalloc.start()
     frame()
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     s = ctx.last_draw
-    print(f"{name}: best {min(times):.3f} s, median {statistics.median(times):.3f} s per frame; "
-          f"peak {peak / 2**20:.0f} MiB; {s.vertices_shaded} vertices, {s.quads} quads, "
-          f"{s.pixels_written} pixels written")
+    print(f"{name}: best {min(times):.3f} s, median {statistics.median(times):.3f} s per frame "
+          f"(CPU time: best {min(cpu):.3f} s); peak {peak / 2**20:.0f} MiB; "
+          f"{s.vertices_shaded} vertices, {s.quads} quads, {s.pixels_written} pixels written")
     if profile:
         pr = cProfile.Profile()
         pr.enable()
