@@ -505,9 +505,9 @@ def test_fast_encode_is_bit_identical_to_the_general_path(fmt, monkeypatch):
 
 
 def test_fast_unorm8_encode_near_every_rounding_boundary():
-    # 3.2.3.6 round-half-up of the exact c * 255: the fast path rounds the float32 product and
-    # redoes the lanes whose product rounded onto a half; every float32 within 200 ulps of each
-    # boundary (k + 0.5) / 255 (where that can happen) against float64 arithmetic.
+    # 3.2.3.6 round-half-up of the exact c * 255 for every float32 within 200 ulps of each
+    # boundary (k + 0.5) / 255, where a float32 product c * 255 can round onto the half (so
+    # float32 arithmetic would not do), against float64 arithmetic.
     k = np.arange(255)
     centre = ((k + 0.5) / 255).astype(F32).view(np.int32)
     near = (centre[:, None] + np.arange(-200, 201)[None, :]).astype(np.int32).view(F32).reshape(-1)
@@ -515,7 +515,7 @@ def test_fast_unorm8_encode_near_every_rounding_boundary():
     got = encode("R8_UNORM", near[:, None])[:, 0]
     assert np.array_equal(encode("R8G8B8A8_UNORM", np.repeat(near[:, None], 4, 1))[:, 0], expect)
     assert np.array_equal(got, expect)
-    product = near * F32(255)                                    # the ties really occur here
+    product = near * F32(255)                                    # those cases are in the set
     assert (np.abs(product - np.rint(product)) == F32(0.5)).sum() > 20
 
 

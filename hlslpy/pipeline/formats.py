@@ -622,13 +622,9 @@ def _write_field(raw: np.ndarray, offset: int, bits: int, code: np.ndarray) -> N
 # on random inputs):
 #
 # * FLOAT -> UNORM8 clamps in float32 (+-inf to the ends, NaN -> 0: clamping is exact, so
-#   this is the general path's nan_to_num + clip); the code is floor(c * 255 + 0.5) of the
-#   exact product.  That product is never a half integer except for c = 0.5 (255 c = j + 1/2
-#   needs 510 | (2j + 1) 2^k), so the code is also the product rounded to nearest, even on
-#   ties, and rint of the float32 product gives it unless that rounding landed exactly on a
-#   half integer (monotonic rounding cannot cross one, half integers being float32 values):
-#   those few lanes are redone in float64, where c * 255 + 0.5 is exact.  Checked on every
-#   float32 in [0, 1];
+#   this is the general path's nan_to_num + clip), then ``c * 255 + 0.5`` in float64 (exact
+#   for a float32 c in [0, 1]) and the conversion to uint8 drops the fraction (floor, the
+#   value being positive);
 # * FLOAT -> SRGB8 is the general path's ``_float_to_srgb``, run on the 3 colour channels at
 #   once; SRGB8 -> FLOAT reads SRGB_TO_FLOAT_TABLE; UNORM8 -> FLOAT is the same float32
 #   division as ``_unorm_to_float``;
@@ -656,14 +652,10 @@ def _unorm8_codes(c: np.ndarray) -> np.ndarray:
     c = np.maximum(c, np.float32(0))              # NaN stays NaN (fmax would not do for a
     np.minimum(c, np.float32(1), out=c)           # signalling NaN in every loop)
     c[np.isnan(c)] = 0
-    y = c * np.float32(255)
-    code = np.rint(y)
-    off = y - code
-    np.abs(off, out=off)
-    tie = np.nonzero(off == np.float32(0.5))      # the product rounded onto a half
-    if tie[0].size:
-        code[tie] = np.floor(c[tie].astype(np.float64) * 255.0 + 0.5)
-    return code.astype(np.uint8)
+    y = c.astype(np.float64)
+    y *= 255.0
+    y += 0.5
+    return y.astype(np.uint8)
 
 
 def _encode_fast(fmt: Format, vals: np.ndarray) -> np.ndarray:
