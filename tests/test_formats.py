@@ -493,6 +493,7 @@ def test_fast_encode_is_bit_identical_to_the_general_path(fmt, monkeypatch):
         cases = [values[: values.size // 4 * 4].reshape(-1, 4), rng.permutation(values)[:60].reshape(3, 5, 4),
                  values[:4], np.zeros((0, 4), F32)]
         cases += [cases[0].astype(np.float64), cases[0][::-1, ::-1], cases[1].transpose(1, 0, 2),
+                  np.asfortranarray(cases[0]),                   # column-major: shader outputs
                   rng.integers(-3, 300, (50, 4)), rng.random((40, 4)) > 0.5]
     if format_info(fmt).component_count == 1:
         cases += [values[:99].reshape(-1, 1), values[:99].reshape(-1, 3)]

@@ -630,7 +630,7 @@ def _write_field(raw: np.ndarray, offset: int, bits: int, code: np.ndarray) -> N
 #   division as ``_unorm_to_float``;
 # * 32-bit float channels copy their float32 bits (little-endian), as the general path does;
 # * long arrays convert in steps of ``_FAST_ROWS`` elements, whose float64 temporaries stay in
-#   the cache.
+#   the cache; column-major (shader output) values one component at a time.
 
 _FAST_CODECS = True     # False sends every encode/decode through the general path (for tests)
 _FAST_ROWS = 16384      # elements per conversion step
@@ -668,6 +668,15 @@ def _encode_fast(fmt: Format, vals: np.ndarray) -> np.ndarray:
     srgb, order = _BYTE4[fmt]
     flat = vals.reshape(-1, vals.shape[-1])
     raw = np.empty((flat.shape[0], 4), np.uint8)
+    if not srgb and flat.flags.f_contiguous and not flat.flags.c_contiguous:
+        # column-major values (the shader's outputs): each component is contiguous, converted
+        # on its own, the codes stored with a stride
+        step = 4 * _FAST_ROWS
+        for byte, comp in enumerate(order):
+            col = flat[:, comp]
+            for start in range(0, flat.shape[0], step):
+                raw[start:start + step, byte] = _unorm8_codes(col[start:start + step])
+        return raw.reshape(lead + (4,))
     for start in range(0, flat.shape[0], _FAST_ROWS):
         part = flat[start:start + _FAST_ROWS]
         src = part[:, :4] if order == _IDENTITY else part[:, list(order)]

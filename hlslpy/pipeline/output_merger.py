@@ -1080,11 +1080,15 @@ class _ColorStage:
         if pix is None:
             pix = self.y[idx] * t.width + self.x[idx]
         if self.overwrite:                                 # apply_write_mask would take all of new
-            sel = _every(idx, self.src.shape[0])
-            src = self.src if isinstance(sel, slice) else _rows(self.src, idx)
-            new = np.ascontiguousarray(encode(self.format, src), np.uint8)
-            texels[pix] = new.view(texels.dtype).reshape(-1)
-            self.res.color_written[sel, self.slot] = True
+            n = self.src.shape[0]
+            if 2 * idx.size >= n:      # most lanes: encode them all, gather the texel words
+                new = np.ascontiguousarray(encode(self.format, self.src), np.uint8)
+                words = new.view(texels.dtype).reshape(-1)
+                texels[pix] = words if idx.size == n else words.take(idx)
+            else:
+                new = np.ascontiguousarray(encode(self.format, _rows(self.src, idx)), np.uint8)
+                texels[pix] = new.view(texels.dtype).reshape(-1)
+            self.res.color_written[_every(idx, n), self.slot] = True
             return
         p = pix
         old = texels[p].view(np.uint8).reshape(idx.size, -1)
@@ -1180,15 +1184,23 @@ def _run(targets: Sequence[ColorTarget | None], depth_stencil: DepthStencilTarge
                                       state, res, record))
 
     for k, (lidx, lpix) in enumerate(_layers(idx, pix, fr.order)):
-        res.layer[_every(lidx, n)] = k
+        # one layer of every tested fragment: the flags are the tested mask (no scatters)
+        whole = tested if lidx is idx else None
+        if whole is not None:
+            np.copyto(res.layer, k, where=whole)
+        else:
+            res.layer[lidx] = k
         if ds_stage is not None:
             ok = ds_stage.run(lidx, lpix)
             good, gpix = lidx[ok], lpix[ok]
+            res.passed[good] = True
         else:
-            res.depth_passed[_every(lidx, n)] = True
-            res.stencil_passed[_every(lidx, n)] = True
+            for flags in (res.depth_passed, res.stencil_passed, res.passed):
+                if whole is not None:
+                    flags |= whole
+                else:
+                    flags[lidx] = True
             good, gpix = lidx, lpix
-        res.passed[_every(good, n)] = True
         for stage in stages:
             stage.run(good, gpix)
     res.written[:] = res.color_written.any(axis=1)
