@@ -270,14 +270,32 @@ def test_cube_without_depth_test_shows_hidden_faces():
     assert sum(int((img == c).all(axis=-1).sum()) for c in hidden) > 200
 
 
-def test_hidden_surface_removal_gives_identical_bytes():
+@pytest.mark.parametrize("depth", [True, False])
+def test_hidden_surface_removal_gives_identical_bytes(depth):
     """16.12.2: skipping pixel-shader invocations is only allowed when nothing observable
-    changes: render targets and depth buffer are bit-identical with and without it."""
-    on_ctx, on_rt, on_ds, _ = draw_cube(100.0, hsr=True)
-    off_ctx, off_rt, off_ds, _ = draw_cube(100.0, hsr=False)
+    changes: render targets and depth buffer are bit-identical with and without it (with the
+    depth test: the nearest fragment; without: the last one)."""
+    on_ctx, on_rt, on_ds, _ = draw_cube(100.0, hsr=True, depth=depth)
+    off_ctx, off_rt, off_ds, _ = draw_cube(100.0, hsr=False, depth=depth)
     assert np.array_equal(on_rt.raw, off_rt.raw)
     assert np.array_equal(on_ds.raw, off_ds.raw)
     assert on_ctx.last_draw.quads_shaded < off_ctx.last_draw.quads_shaded
+
+
+def test_hidden_surface_removal_keeps_triangles_that_only_share_quads():
+    """The strip's two triangles share quads along the diagonal but no pixel: every quad is
+    shaded (each lane is its pixel's only fragment) and the bytes equal the unskipped draw."""
+    out = []
+    for hsr in (True, False):
+        dev, ctx = create_device()
+        ctx.hidden_surface_removal = hsr
+        rt, _, _ = bind_targets(dev, ctx, 64, 48)
+        srv = dev.create_shader_resource_view(Texture.from_image(checkerboard(8), mips=0))
+        textured_quad(dev, ctx, srv, SamplerDesc(filter="MIN_MAG_MIP_POINT"))
+        out.append((rt.raw.copy(), ctx.last_draw))
+    (on, s_on), (off, s_off) = out
+    assert np.array_equal(on, off)
+    assert s_on.quads_shaded == s_off.quads_shaded == s_on.quads > 64 * 48 // 4
 
 
 # --------------------------------------------------------------------------------------------

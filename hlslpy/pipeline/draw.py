@@ -1120,6 +1120,8 @@ class _Visibility:
         keep = cov.copy()
         if self.mode == "never":
             keep[:] = False
+        elif self.mode == "last" and self._no_overdraw(fr, keep):
+            return self._select(fr, keep)                  # every fragment is its pixel's last
         elif keep.any():
             idx = np.flatnonzero(keep)
             every = idx.size == keep.size                  # no gathers needed
@@ -1160,6 +1162,20 @@ class _Visibility:
             keep[:] = False
             keep[idx] = True
         return self._select(fr, keep)
+
+    @staticmethod
+    def _no_overdraw(fr: Fragments, keep: np.ndarray) -> bool:
+        """No two kept lanes share a pixel, judged on the quads: lanes of quads at different
+        positions never do, so only quads whose position repeats are compared lane by lane."""
+        qx = np.asarray(fr.quad_x).astype(np.int64) >> 1
+        qy = np.asarray(fr.quad_y).astype(np.int64) >> 1
+        key = qy * (int(qx.max(initial=0)) + 1) + qx
+        if one_per_pixel(key):
+            return True
+        repeated = np.bincount(key)[key] > 1
+        lanes = keep.reshape(-1, 4)[repeated]
+        slots = (key[repeated][:, None] * 4 + np.arange(4))[lanes]
+        return one_per_pixel(slots)
 
     @staticmethod
     def _select(fr: Fragments, keep: np.ndarray) -> tuple[Fragments, np.ndarray]:

@@ -865,6 +865,8 @@ def rasterization_layers(x: np.ndarray, y: np.ndarray, order: np.ndarray, mask: 
 def one_per_pixel(pix: np.ndarray, size: int | None = None) -> bool:
     """Whether the pixel indices ``pix`` (>= 0, below ``size`` when given) are all different
     (a scatter into a mask is cheaper than counting with bincount)."""
+    if pix.size == 0:
+        return True
     seen = np.zeros(int(pix.max()) + 1 if size is None else size, np.bool_)
     seen[pix] = True
     return int(np.count_nonzero(seen)) == pix.size
