@@ -881,8 +881,8 @@ def _alpha_lines(x0, y0, x1, y1, ymaj, rect: Rect):
     f = float(_ONE)
     ax, ay, bx, by = x0 / f, y0 / f, x1 / f, y1 / f
     # Candidates: per column (x-major) or row (y-major) touched by the rectangle, the pixels
-    # within 2 of the line there: across one column the rectangle spans at most
-    # |slope| + width / cos <= 1 + sqrt(2) pixels around the line's centre value.
+    # within 2 of the line there: within one column the rectangle lies within
+    # |slope| / 2 + (width / 2) / cos <= 1/2 + 1/sqrt(2) of the line's value at its centre.
     m0, m1 = np.where(ymaj, ay, ax), np.where(ymaj, by, bx)
     n0, n1 = np.where(ymaj, ax, ay), np.where(ymaj, bx, by)
     reach = 0.5 * ALPHA_LINE_WIDTH
@@ -979,8 +979,8 @@ def rasterize_wireframe(screen: np.ndarray, *, width: int, height: int, cull: st
     snapped winding; §15.11.1 zero-area triangles are back facing, so drawn unless culled).  Each surviving triangle is then
     drawn as its three edges v0->v1, v1->v2, v2->v0 with the rules of the line ``mode``
     (rasterize_lines; §15.13: "using line rasterization rules for whatever line mode is
-    currently set"), in that order, so an edge shared by two triangles is drawn by both.  A lane's barycentrics
-    are the line's, mapped onto the triangle's two edge vertices (the third weighs 0), so
+    currently set"), in that order, so an edge shared by two triangles is drawn by both.  A
+    lane's barycentrics are the line's, mapped onto the triangle's two edge vertices (the third weighs 0), so
     attributes, z (with the triangle's depth bias, §15.10) and w vary along the edge only.
     ``skip_edges`` (Q, 3) bool marks edges v0v1, v1v2, v2v0 not to draw (those the clipper made).
     Fragments.prim is the triangle's index; quads are ordered by triangle, edge, then row/col.
