@@ -493,6 +493,7 @@ def test_fast_encode_is_bit_identical_to_the_general_path(fmt, monkeypatch):
         cases = [values[: values.size // 4 * 4].reshape(-1, 4), rng.permutation(values)[:60].reshape(3, 5, 4),
                  values[:4], np.zeros((0, 4), F32)]
         cases += [cases[0].astype(np.float64), cases[0][::-1, ::-1], cases[1].transpose(1, 0, 2),
+                  np.asfortranarray(cases[0]),                   # column-major: shader outputs
                   rng.integers(-3, 300, (50, 4)), rng.random((40, 4)) > 0.5]
     if format_info(fmt).component_count == 1:
         cases += [values[:99].reshape(-1, 1), values[:99].reshape(-1, 3)]
@@ -502,6 +503,21 @@ def test_fast_encode_is_bit_identical_to_the_general_path(fmt, monkeypatch):
             slow = general(monkeypatch, encode, fmt, v)
         assert fast.dtype == slow.dtype == np.uint8 and fast.shape == slow.shape
         assert np.array_equal(fast, slow), (fmt, v.shape, v.dtype)
+
+
+def test_fast_unorm8_encode_near_every_rounding_boundary():
+    # 3.2.3.6 round-half-up of the exact c * 255 for every float32 within 200 ulps of each
+    # boundary (k + 0.5) / 255, where a float32 product c * 255 can round onto the half (so
+    # float32 arithmetic would not do), against float64 arithmetic.
+    k = np.arange(255)
+    centre = ((k + 0.5) / 255).astype(F32).view(np.int32)
+    near = (centre[:, None] + np.arange(-200, 201)[None, :]).astype(np.int32).view(F32).reshape(-1)
+    expect = np.floor(near.astype(np.float64) * 255.0 + 0.5).astype(np.uint8)
+    got = encode("R8_UNORM", near[:, None])[:, 0]
+    assert np.array_equal(encode("R8G8B8A8_UNORM", np.repeat(near[:, None], 4, 1))[:, 0], expect)
+    assert np.array_equal(got, expect)
+    product = near * F32(255)                                    # those cases are in the set
+    assert (np.abs(product - np.rint(product)) == F32(0.5)).sum() > 20
 
 
 @pytest.mark.parametrize("fmt", FAST_FORMATS)

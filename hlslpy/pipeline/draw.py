@@ -56,6 +56,7 @@ from typing import Any
 import numpy as np
 
 from ..lang import types as T
+from ..lang.usage import is_read, read_paths
 from ..runtime import sampling
 from ..runtime.resources import Sampler, TextureView
 from ..runtime.uav import RWStructuredBufferView, RWTextureView
@@ -88,11 +89,13 @@ from .output_merger import (
     clamp_depth,
     early_depth_stencil,
     merge,
+    one_per_pixel,
     prepare_depth,
 )
 from .raster import (
     Fragments,
     depth_bias,
+    line_mode,
     max_depth_slope,
     rasterize_lines,
     rasterize_points,
@@ -840,7 +843,7 @@ def _clamp_fragment_depth(pf: PixelFragments, depth_range: tuple[np.ndarray, np.
 
 
 def _take_quads(fr: Fragments, idx: Any) -> Fragments:
-    return Fragments(**{f.name: getattr(fr, f.name)[idx] for f in fields(Fragments)})
+    return fr.take(idx)
 
 
 def _raster_group(geo: _Geometry, sel: np.ndarray | None, vp: Viewport, rs: RasterizerDesc,
@@ -879,7 +882,9 @@ def _raster_group(geo: _Geometry, sel: np.ndarray | None, vp: Viewport, rs: Rast
         clipped = clip_lines(pos, viewport=vp, depth_clip=rs.depth_clip_enable)
         frags = iter([rasterize_lines(viewport_transform(clipped.pos, vp), width=width,
                                       height=height, scissor=scissor,
-                                      viewport_rect=vp.scissor_rect())])
+                                      viewport_rect=vp.scissor_rect(),
+                                      mode=line_mode(rs.multisample_enable,
+                                                     rs.antialiased_line_enable))])
     else:
         clipped = clip_points(pos[:, 0], depth_clip=rs.depth_clip_enable)
         frags = iter([rasterize_points(viewport_transform(clipped.pos, vp), width=width,
@@ -917,7 +922,8 @@ def _wireframe_chunks(clipped: ClippedTriangles, screen: np.ndarray, width: int,
             screen[t0:t1], width=width, height=height, cull=cull,
             front_counter_clockwise=rs.front_counter_clockwise, scissor=scissor,
             viewport_rect=viewport_rect, bias=None if bias is None else bias[t0:t1],
-            skip_edges=new_edges[t0:t1])
+            skip_edges=new_edges[t0:t1],
+            mode=line_mode(rs.multisample_enable, rs.antialiased_line_enable))
         if len(fr):
             yield replace(fr, prim=np.asarray(fr.prim) + t0)
 
@@ -1173,13 +1179,18 @@ class _Visibility:
         keep = cov.copy()
         if self.mode == "never":
             keep[:] = False
+        elif self.mode == "last" and self._no_overdraw(fr, keep):
+            return self._select(fr, keep)                  # every fragment is its pixel's last
         elif keep.any():
             idx = np.flatnonzero(keep)
-            x = np.ascontiguousarray(fr.x).reshape(-1)[idx].astype(np.int64)
-            y = np.ascontiguousarray(fr.y).reshape(-1)[idx].astype(np.int64)
+            every = idx.size == keep.size                  # no gathers needed
+            x = np.ascontiguousarray(fr.x).reshape(-1)
+            y = np.ascontiguousarray(fr.y).reshape(-1)
+            x = (x if every else x[idx]).astype(np.int64)
+            y = (y if every else y[idx]).astype(np.int64)
             pix = y * width + x
             size = int(pix.max()) + 1
-            single = bool(np.bincount(pix, minlength=size).max() <= 1)   # no overdraw here
+            single = one_per_pixel(pix, size)              # no overdraw here
             if single and self.mode in ("last", "min", "max"):
                 if self.mode != "last":            # only the test against stored depth is left
                     ds = self.ds
@@ -1212,12 +1223,25 @@ class _Visibility:
         return self._select(fr, keep if pinned is None else keep | pinned)
 
     @staticmethod
+    def _no_overdraw(fr: Fragments, keep: np.ndarray) -> bool:
+        """No two kept lanes share a pixel, judged on the quads: lanes of quads at different
+        positions never do, so only quads whose position repeats are compared lane by lane."""
+        qx = np.asarray(fr.quad_x).astype(np.int64) >> 1
+        qy = np.asarray(fr.quad_y).astype(np.int64) >> 1
+        key = qy * (int(qx.max(initial=0)) + 1) + qx
+        if one_per_pixel(key):
+            return True
+        repeated = np.bincount(key)[key] > 1
+        lanes = keep.reshape(-1, 4)[repeated]
+        slots = (key[repeated][:, None] * 4 + np.arange(4))[lanes]
+        return one_per_pixel(slots)
+
+    @staticmethod
     def _select(fr: Fragments, keep: np.ndarray) -> tuple[Fragments, np.ndarray]:
-        quads = keep.reshape(-1, 4).any(axis=1)
+        quads = keep.view(np.uint32) != 0                # a quad's 4 lanes as one word
         if quads.all():
             return fr, keep
-        sub = Fragments(**{f.name: getattr(fr, f.name)[quads] for f in fields(Fragments)})
-        return sub, keep.reshape(-1, 4)[quads].reshape(-1)
+        return fr.take(quads), keep.reshape(-1, 4)[quads].reshape(-1)
 
 
 def _ds_key(dsv: DepthStencilView) -> Any:
@@ -1312,7 +1336,7 @@ class _Attr:
 
     elem: Any
     kind: str                  # "position", "front", "primid", "zero", "coverage", "linear",
-    #                            "noperspective", "constant"
+    #                            "noperspective", "constant", "unread"
     shape: tuple[int, ...] = ()
     column: int = 0            # first column in the stacked vertex-output array of its mode
     width: int = 0
@@ -1338,9 +1362,16 @@ class _PixelStage:
         widths = {"linear": 0, "noperspective": 0, "constant": 0}
         self.attrs: list[_Attr] = []
         nv = geo.nv
+        # Inputs the code never reads are not computed (a uniform zero stands in) -- except
+        # for the debugger's probe, which shows every input of the traced pixel.
+        read = read_paths(ps.shader.program) if state.probe is None else None
         for e in refl.inputs:
             sv = _sv(e)
             shape = _elem_shape(e)
+            unread = read is not None and not is_read(e, read)
+            if unread and sv in ("SV_POSITION", "SV_ISFRONTFACE"):     # rasterizer-made
+                self.attrs.append(_Attr(e, "unread", shape))
+                continue
             if sv == "SV_POSITION":
                 self.attrs.append(_Attr(e, "position", shape))
                 continue
@@ -1361,6 +1392,9 @@ class _PixelStage:
                 self.attrs.append(_Attr(e, "coverage", shape))
                 continue
             src = _link(api, f"{geo.stage} - Pixel Shader", outputs, e)
+            if unread:
+                self.attrs.append(_Attr(e, "unread", shape))
+                continue
             k = _components(e)
             mods = {m.lower() for m in getattr(e, "interpolation", ()) or ()}
             if e.component_type != "float32" or "nointerpolation" in mods:
@@ -1396,17 +1430,20 @@ class _PixelStage:
 
     def _interpolate(self, values: np.ndarray, verts: np.ndarray, bary: np.ndarray) -> np.ndarray:
         """sum_k bary[:, :, k] * values[verts[:, k]] -> (4N, K) float32, in lane order."""
-        # One contiguous (N, 4) plane per component: numpy's inner loops are slow on a trailing
-        # axis of 1-4 values.  Same float32 products summed in the same order, so the same bits.
+        # One contiguous (4, N) weight plane per vertex: numpy's inner loops are slow on a
+        # trailing axis of 1-4 values, and the rasterizer's barycentrics are lane-major (V, 4, N)
+        # underneath (no copy then); only the sums go into lane order.  Same float32 products
+        # summed in the same order, so the same bits.
         nq, nk = verts.shape
-        weights = [np.ascontiguousarray(bary[:, :, k]) for k in range(nk)]
-        corner = [values[verts[:, k]].T for k in range(nk)]            # (K, N) each
+        planes = np.ascontiguousarray(bary.transpose(2, 1, 0))
+        at = [np.ascontiguousarray(verts[:, k]) for k in range(nk)]
+        columns = np.ascontiguousarray(values.T)                       # (K, vertices)
         out = np.empty((nq, 4, values.shape[1]), values.dtype)
         for c in range(values.shape[1]):
-            acc = weights[0] * corner[0][c][:, None]
+            acc = planes[0] * columns[c].take(at[0])
             for k in range(1, nk):
-                acc += weights[k] * corner[k][c][:, None]
-            out[:, :, c] = acc
+                acc += planes[k] * columns[c].take(at[k])
+            out[:, :, c] = acc.T
         return out.reshape(nq * 4, -1)
 
     def run(self, fr: Fragments, clipped: Any, covered: np.ndarray) -> _PSOut:
@@ -1423,12 +1460,14 @@ class _PixelStage:
         else:                                               # points: the vertex's own values
             src = clipped.source[q]
             lin = nop = np.ones((nq, 4, 1), _F32)
-        verts = self.local[src]
+        verts = np.take(self.local, src, axis=0)                  # (N, V): faster than [src]
         inputs: dict[str, Any] = {}
         cache: dict[str, np.ndarray] = {}
         for a in self.attrs:
             e = a.elem
-            if a.kind == "position":
+            if a.kind == "unread":
+                val = np.zeros(a.shape, _F32)           # uniform: nothing per lane to make
+            elif a.kind == "position":
                 x = np.ascontiguousarray(fr.x).reshape(-1).astype(_F32) + _F32(0.5)
                 y = np.ascontiguousarray(fr.y).reshape(-1).astype(_F32) + _F32(0.5)
                 val = np.stack([x, y, np.ascontiguousarray(fr.z).reshape(-1),
@@ -1464,7 +1503,6 @@ class _PixelStage:
                                live=covered if self.has_uavs else None)
         colors: list[np.ndarray | None] = [None] * RENDER_TARGET_SLOTS
         depth = coverage = None
-        z = np.ascontiguousarray(fr.z).reshape(-1)
         for e in self.outputs:
             sv = _sv(e)
             v = np.asarray(_output_value(outs, e))
@@ -1473,11 +1511,18 @@ class _PixelStage:
             elif sv == "SV_DEPTH":
                 depth = v.reshape(n).astype(_F32)
             elif sv == "SV_DEPTHGREATEREQUAL":        # 16.9.3.1: max with the rasterizer depth
-                depth = np.fmax(v.reshape(n).astype(_F32), z)
+                depth = np.fmax(v.reshape(n).astype(_F32), np.ascontiguousarray(fr.z).reshape(-1))
             elif sv == "SV_DEPTHLESSEQUAL":
-                depth = np.fmin(v.reshape(n).astype(_F32), z)
+                depth = np.fmin(v.reshape(n).astype(_F32), np.ascontiguousarray(fr.z).reshape(-1))
             elif sv == "SV_COVERAGE":
                 coverage = v.reshape(n).astype(np.uint32)
+        if fr.alpha is not None and colors and colors[0] is not None and colors[0].shape[1] == 4 \
+                and colors[0].dtype == _F32:
+            # 3.4.4: alpha-antialiased lines multiply their coverage into o0.a (with fewer
+            # components or an integer o0 the spec leaves the result undefined: unchanged here)
+            o0 = np.array(colors[0], _F32)
+            o0[:, 3] *= np.ascontiguousarray(fr.alpha).reshape(-1)
+            colors[0] = o0
         while colors and colors[-1] is None:
             colors.pop()
         disc = outs.get("discarded")
