@@ -27,6 +27,7 @@ import math
 import pstats
 import statistics
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -179,10 +180,16 @@ def main() -> None:
         result = render(scene, frames=1)                 # compiles, and checks the picture
         check(name, result)
         times = render(scene, frames=args.runs).frame_ms
+        cpu = []
+        for _ in range(args.runs):                      # CPU time: steady on a shared machine
+            t0 = time.process_time()
+            render(scene, frames=1)
+            cpu.append(time.process_time() - t0)
         best = min(times) / 1000
         verdict = "" if target is None else f" (target <= {target:g} s: {'met' if best <= target else 'MISSED'})"
         print(f"{name}: min {best:.3f} s, median {statistics.median(times) / 1000:.3f} s "
-              f"over {len(times)} frames{verdict}")
+              f"over {len(times)} frames{verdict}; CPU time of a whole render() call "
+              f"(with set-up) min {min(cpu):.3f} s")
         if args.profile == name:
             prof = cProfile.Profile()
             prof.enable()

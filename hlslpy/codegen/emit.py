@@ -856,6 +856,20 @@ class Emitter:
             return
         if isinstance(target, ast.Member):
             obj = target.object
+            if (target.kind == "field" and isinstance(obj, ast.Index) and isinstance(obj.object.type, T.ArrayType)
+                    and isinstance(obj.object.type.element, T.StructType) and _groupshared(obj.object) is None):
+                # a[i].f = v stores into the field's array only (not a read-modify-write of the element)
+                arr = obj.object
+                i = self.tmp()
+                self.w(f"{i} = {self.ex(obj.index)}")
+                acode = self.lvalue_read(arr)
+                key = field_key(target.name)
+                own = (", True" if self.fn is not None and isinstance(arr, ast.Name)
+                       and isinstance(arr.symbol, VarSymbol) and arr.symbol.uid in self.fn.private else "")
+                leaf = (f"R.put_index(c, {acode}[{key!r}], {i}, {val}, {'m' if masked else 'None'}, "
+                        f"{tinfo_code(tinfo(t))}{own})")
+                self._store(arr, f"{{**{acode}, {key!r}: {leaf}}}", masked=False)
+                return
             ocode = self.lvalue_read(obj)
             if target.kind == "field":
                 key = field_key(target.name)
@@ -1093,7 +1107,13 @@ class Emitter:
         return "" if statement else v
 
     def member(self, e: ast.Member) -> str:
-        obj = self.ex(e.object)
+        o = e.object
+        if (e.kind == "field" and isinstance(o, ast.Index) and isinstance(o.object.type, T.ArrayType)
+                and isinstance(o.object.type.element, T.StructType) and _groupshared(o.object) is None):
+            # a[i].f reads only the field's array, not every field of the element
+            arr = self.ex(o.object)
+            return f"R.index(c, {arr}[{field_key(e.name)!r}], {self.ex(o.index)}, {tinfo_code(tinfo(e.type))})"
+        obj = self.ex(o)
         if e.kind == "field":
             return f"{obj}[{field_key(e.name)!r}]"
         comps = tuple(e.components or ())
