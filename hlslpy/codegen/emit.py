@@ -28,6 +28,8 @@ from ..lang.symbols import FunctionSymbol, VarSymbol
 
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _TEXEL_METHODS = {"Sample", "SampleBias", "SampleGrad", "SampleLevel", "Load"}
+#: texture reads the traced variant reports with their footprint (Recorder.fetch)
+_FETCH_METHODS = {"Sample", "SampleBias", "SampleGrad", "SampleLevel", "SampleCmp", "SampleCmpLevelZero", "Load"}
 _RANK_INTRINSICS = {"all", "any", "ddx", "ddx_coarse", "ddx_fine", "ddy", "ddy_coarse", "ddy_fine", "fwidth"}
 
 
@@ -302,7 +304,8 @@ class Emitter:
             code = self.ex(s.expr, statement=True)
             if code and code != "None":
                 self.w(code)
-            self.trace_step(sid, self.written(s.expr))
+            if not _stream_call(s.expr):     # an Append/RestartStrip is its own traced step
+                self.trace_step(sid, self.written(s.expr))
         elif isinstance(s, ast.If):
             self.if_(s, sid)
         elif isinstance(s, ast.For):
@@ -322,7 +325,7 @@ class Emitter:
                 else:
                     self.w(f"r = R.put(c, r, {v}, m, {rank_of(f.return_type)})")
             if self.trace:
-                self.w(f"c.tracer.event({sid}, m, 'return', r)")
+                self.w(f"c.tracer.event({sid}, m, 'return', r, {tinfo_code(tinfo(f.return_type))})")
             self.w("m = c.nolanes()")
             self.fn.dead = True
         elif isinstance(s, ast.Break):
@@ -1063,6 +1066,8 @@ class Emitter:
         call = f"{obj}.hlsl_{ident(e.method)}(c, m{''.join(', ' + x for x in ins)})"
         ot = e.object.type
         rt = m.return_type
+        if self.trace and isinstance(ot, T.ObjectType):
+            call = self.trace_object_call(e, obj, ins, call)
         if (isinstance(ot, T.ObjectType) and e.method in _TEXEL_METHODS and T.is_numeric(rt)
                 and T.component_count(rt) < 4 and _srv_texels(ot)):
             call = f"R.texel({call}, {T.component_count(rt)})"
@@ -1078,6 +1083,25 @@ class Emitter:
         for (a, pt), n in zip(outs, names, strict=True):
             self.store(a, self.conv(n, pt, a.type))
         return "" if statement else v
+
+    def trace_object_call(self, e: ast.MethodCall, obj: str, ins: list[str], call: str) -> str:
+        """Traced variant only: a stream's Append/RestartStrip and a texture read become tracer
+        events (the emitted vertex; the read's footprint), recorded at the call's span."""
+        ot = e.object.type
+        if ot.kind.value.endswith("Stream") and e.method in ("Append", "RestartStrip"):
+            if e.method == "Append":
+                self.w(f"c.tracer.event({self.mark(e.span)}, m, 'append', {ins[0]}, "
+                       f"{tinfo_code(tinfo(e.args[0].type))})")
+            else:
+                self.w(f"c.tracer.event({self.mark(e.span)}, m, 'restart', None)")
+            return call
+        if e.method in _FETCH_METHODS and _srv_texels(ot) and ot.kind.value != "Buffer":
+            v = self.tmp()
+            self.w(f"{v} = {call}")
+            self.w(f"c.tracer.fetch(c, {self.mark(e.span)}, m, {obj}, {e.method!r}, "
+                   f"({''.join(x + ', ' for x in ins)}), {v})")
+            return v
+        return call
 
     def member(self, e: ast.Member) -> str:
         obj = self.ex(e.object)
@@ -1099,6 +1123,10 @@ class Emitter:
             v = self.tmp()
             load = f"{obj}.hlsl_load(c, m, {i})"
             et = e.type
+            if self.trace and ot.kind.value.startswith("Texture"):
+                self.w(f"{v} = {load}")
+                self.w(f"c.tracer.fetch(c, {self.mark(e.span)}, m, {obj}, 'load', ({i},), {v})")
+                load = v
             if T.is_numeric(et) and T.component_count(et) < 4 and _srv_texels(ot):
                 load = f"R.texel({load}, {T.component_count(et)})"
             self.w(f"{v} = {load}")
@@ -1140,6 +1168,13 @@ def _wrap_int(v: int) -> int:
 def _srv_texels(ot: T.ObjectType) -> bool:
     """Shader resource views hand back 4-component texels; RW views their element type."""
     return ot.kind.value.startswith("Texture") or ot.kind.value == "Buffer"
+
+
+def _stream_call(e: ast.Expr) -> bool:
+    """``stream.Append(v)`` / ``stream.RestartStrip()`` (the tracer records them as events)."""
+    ot = getattr(e.object, "type", None) if isinstance(e, ast.MethodCall) else None
+    return isinstance(ot, T.ObjectType) and ot.kind.value.endswith("Stream") and \
+        e.method in ("Append", "RestartStrip")
 
 
 def _groupshared(e: ast.Expr) -> VarSymbol | None:

@@ -400,6 +400,25 @@ def replay(capture: Capture, until: int | None = None) -> Replay:
     return Replay(dev, ctx, objects, last)
 
 
+def probe_draw(capture: Capture, event_id: int, probe: Any, purpose: str) -> Replay:
+    """Replay up to draw ``event_id`` and run that draw with ``probe`` installed as
+    ``PipelineState.probe`` (the debugger's hook into one draw); ``purpose`` words the error
+    when the event is not a draw ("pixel traces")."""
+    if not 0 <= event_id < len(capture.events):
+        raise CaptureError(f"event {event_id} does not exist (the capture has {len(capture.events)} events)")
+    ev = capture.events[event_id]
+    if not ev.call.startswith("draw"):
+        raise CaptureError(f"event {event_id} is {ev.name}, not a draw; {purpose} need a Draw* event")
+    r = replay(capture, until=event_id - 1)
+    r.context.state.probe = probe
+    try:
+        dec = _Decoder(capture, r.objects)
+        getattr(r.context, ev.call)(*[dec(a) for a in ev.args], **{k: dec(v) for k, v in ev.kwargs.items()})
+    finally:
+        r.context.state.probe = None
+    return r
+
+
 def _write_back(res: Any, sub: int, raw: np.ndarray) -> None:
     """Put the bytes a Map/Unmap pair wrote back into the replayed resource."""
     data = np.asarray(res.subresource_bytes(sub)[0]).view(np.uint8).reshape(-1)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .capture import Capture, CaptureError, replay
+from .capture import Capture, probe_draw
 from .trace import ShaderTrace, trace_run
 
 
@@ -71,20 +71,8 @@ class PixelTrace:
 
 def trace_pixel(capture: Capture, event_id: int, x: int, y: int) -> PixelTrace:
     """Trace the pixel shader of draw ``event_id`` at pixel (x, y) (see the module docstring)."""
-    if not 0 <= event_id < len(capture.events):
-        raise CaptureError(f"event {event_id} does not exist (the capture has {len(capture.events)} events)")
-    ev = capture.events[event_id]
-    if not ev.call.startswith("draw"):
-        raise CaptureError(f"event {event_id} is {ev.name}, not a draw; pixel traces need a Draw* event")
-    r = replay(capture, until=event_id - 1)
     probe = PixelProbe(int(x), int(y))
-    r.context.state.probe = probe
-    try:
-        from .capture import _Decoder
-        dec = _Decoder(capture, r.objects)
-        getattr(r.context, ev.call)(*[dec(a) for a in ev.args], **{k: dec(v) for k, v in ev.kwargs.items()})
-    finally:
-        r.context.state.probe = None
+    probe_draw(capture, event_id, probe, "pixel traces")
     for f in probe.fragments:
         if f.covered:
             f.trace = trace_run(probe.shader, f.inputs, quads=True, lane=f.lane,

@@ -25,6 +25,7 @@ from ..lang.parser import PlainText, parse_fragment
 from ..lang.source import Span
 from ..lang.symbols import Scope, VarSymbol
 from ..runtime.core import Context
+from ..runtime.footprint import TextureFetch
 from ..runtime.tracer import Recorder
 
 
@@ -40,7 +41,8 @@ class Write:
 
 @dataclass
 class Step:
-    """One executed statement (or function entry/exit, branch, loop iteration, return, discard)."""
+    """One executed statement (or function entry/exit, branch, loop iteration, return, discard,
+    a geometry shader's ``append`` / ``restart``)."""
 
     index: int
     kind: str
@@ -51,6 +53,10 @@ class Step:
     writes: list[Write] = field(default_factory=list)
     taken: np.ndarray | None = None
     iteration: int | None = None
+    #: ``append``: the emitted vertex (the output struct, recorded lanes); ``return``: the value
+    value: Any = None
+    #: the texture reads the statement made (footprints: coordinates, LOD, texels, result)
+    fetches: list[TextureFetch] = field(default_factory=list)
 
     @property
     def line(self) -> int | None:
@@ -76,7 +82,11 @@ class ShaderTrace:
         mod = self.module
         current: dict[int, Any] = {}
         stack: list[str] = [mod.functions.get(1).name if mod.functions else "main"]
+        pending: list[tuple[int, TextureFetch]] = []   # (call depth, read) until its statement
         for ev in rec.events:
+            if ev.kind == "fetch":          # belongs to the statement that made the read
+                pending.append((ev.depth, ev.value))
+                continue
             span = None
             fname = stack[-1] if stack else "?"
             if ev.kind in ("enter", "leave"):
@@ -94,8 +104,13 @@ class ShaderTrace:
                 sym = mod.symbols.get(vid)
                 writes.append(Write(sym.name if sym else f"v{vid}", vid, current.get(vid), val))
                 current[vid] = val
-            self.steps.append(Step(len(self.steps), ev.kind, span, fname, ev.depth, ev.active, writes,
-                                   ev.taken, ev.value if ev.kind == "iteration" else None))
+            step = Step(len(self.steps), ev.kind, span, fname, ev.depth, ev.active, writes,
+                        ev.taken, ev.value if ev.kind == "iteration" else None,
+                        ev.value if ev.kind in ("append", "return") else None)
+            if ev.kind not in ("enter", "leave"):
+                step.fetches = [fp for d, fp in pending if d == ev.depth]
+                pending = [(d, fp) for d, fp in pending if d != ev.depth]
+            self.steps.append(step)
 
     # ---------------------------------------------------------------- time travel
     def values_at(self, step: int) -> dict[str, Any]:
@@ -223,6 +238,8 @@ class ShaderTrace:
                 "active": np.asarray(s.active).tolist(),
                 "taken": None if s.taken is None else np.asarray(s.taken).tolist(),
                 "iteration": s.iteration,
+                **({"value": _json(s.value)} if s.value is not None else {}),
+                **({"fetches": [f.to_json() for f in s.fetches]} if s.fetches else {}),
                 "writes": [{"name": w.name, "before": _json(w.before), "after": _json(w.after)} for w in s.writes],
             } for s in self.steps],
             "outputs": {k: _json(v) for k, v in self.outputs.items()},

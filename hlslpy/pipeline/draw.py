@@ -182,7 +182,8 @@ class PipelineState:
     #: OMSetRenderTargetsAndUnorderedAccessViews: UAV slots u0..u7, numbered with the RTVs
     om_uavs: list[UnorderedAccessView | None] = field(default_factory=lambda: [None] * UAV_SLOTS)
     #: the debugger's pixel probe (hlslpy.debug.pixel): records the pixel-shader inputs of every
-    #: quad that covers one pixel; None in normal draws
+    #: quad that covers one pixel, or its vertex probe (hlslpy.debug.vertex: ``vertex_stage``,
+    #: ``geometry_stage``, ``geometry``): the VS/GS inputs and outputs; None in normal draws
     probe: Any = None
 
 
@@ -559,6 +560,9 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
     nv = int(used.size)
     stats.vertices_shaded = nv
     vs_out = vs.shader.run(vs_in, cbuffer_data=vsb.cbuffer_data, resources=vsb.resources, lanes=nv)
+    probe = state.probe
+    if probe is not None and hasattr(probe, "vertex_stage"):     # hlslpy.debug.vertex
+        probe.vertex_stage(vs.shader, vsb, vs_in, vs_out, stream, used, local, prims)
 
     # ---- geometry shader (13) ------------------------------------------------------------------
     if gs is None:
@@ -568,8 +572,10 @@ def draw(state: PipelineState, call: DrawCall, *, warn: Warn, strict: bool = Tru
     else:
         geo = _geometry_stage(state, gs, vsr, vs_out, nv, local, prims, pos_elem, api, strict,
                               warn, stats)
-        if geo.count == 0:
-            return stats
+    if probe is not None and hasattr(probe, "vertex_stage") and probe.geometry(geo):
+        return stats                    # the vertex probe has what it needs: no rasterization
+    if gs is not None and geo.count == 0:
+        return stats
 
     # ---- targets -------------------------------------------------------------------------------
     rtvs = list(state.render_targets)
@@ -981,6 +987,8 @@ def _geometry_stage(state: PipelineState, gs: Any, vsr: Any, vs_out: dict[str, A
     gsb = _Bindings("gs", sh, state.stages["gs"], api, strict, warn)
     so = sh.run_geometry(inputs, cbuffer_data=gsb.cbuffer_data, resources=gsb.resources,
                          lanes=lanes)
+    if state.probe is not None and hasattr(state.probe, "geometry_stage"):   # hlslpy.debug.vertex
+        state.probe.geometry_stage(sh, gsb, inputs, so, inst)
     stats.gs_invocations = lanes
     stats.gs_primitives = int(len(so.primitives))
     values: dict[str, Any] = {}

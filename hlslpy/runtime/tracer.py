@@ -22,7 +22,9 @@ class TraceEvent:
 
     ``kind``: ``step`` (a statement ran), ``enter``/``leave`` (a function), ``branch`` (an
     ``if``: ``taken`` holds the lanes entering the then-branch), ``iteration`` (a loop started
-    iteration ``value``), ``return``, ``discard``.  ``active`` is the mask of the recorded lanes
+    iteration ``value``), ``return``, ``discard``, ``append`` / ``restart`` (a geometry shader's ``Append`` with the
+    emitted vertex in ``value``, ``RestartStrip``), ``fetch`` (a texture read: ``value`` is its
+    :class:`~hlslpy.runtime.footprint.TextureFetch`).  ``active`` is the mask of the recorded lanes
     when it happened; ``writes`` maps variable ids to their new values (recorded lanes only).
     """
 
@@ -45,19 +47,17 @@ def _pick(v: Any, lanes: np.ndarray, n: int, rank: Any = None) -> Any:
                 for k, x in v.items()}
     if v is None:
         return None
+    if not isinstance(rank, int):
+        raise TypeError("a traced value needs its type's rank from codegen (tinfo)")
     a = np.asarray(v)
-    if isinstance(rank, int):
-        if a.ndim > rank:
-            return np.array(a[lanes])
-        return np.array(np.broadcast_to(a, (len(lanes),) + a.shape))
-    if a.ndim >= 1 and a.shape[0] == n and n != 1:
+    if a.ndim > rank:
         return np.array(a[lanes])
-    return np.array(a)
+    return np.array(np.broadcast_to(a, (len(lanes),) + a.shape))
 
 
 def _writes(items: tuple, lanes: np.ndarray, n: int) -> dict[int, Any]:
-    """(variable id, value[, tinfo]) pairs from generated code -> recorded values."""
-    return {it[0]: _pick(it[1], lanes, n, it[2] if len(it) > 2 else None) for it in items}
+    """(variable id, value, tinfo) triples from generated code -> recorded values."""
+    return {it[0]: _pick(it[1], lanes, n, it[2]) for it in items}
 
 
 class Recorder:
@@ -113,6 +113,18 @@ class Recorder:
     def iteration(self, sid: int, m: Any, it: int) -> None:
         self._add(TraceEvent(len(self.events), "iteration", sid, self.depth, self._active(m), value=it))
 
-    def event(self, sid: int, m: Any, kind: str, value: Any) -> None:
+    def event(self, sid: int, m: Any, kind: str, value: Any, rank: Any = None) -> None:
+        """``return`` (its value), ``discard``, ``append`` (the emitted vertex), ``restart``;
+        ``rank`` is the value's tinfo from codegen, so a uniform value is never taken for lanes."""
         self._add(TraceEvent(len(self.events), kind, sid, self.depth, self._active(m),
-                             value=_pick(value, self.lanes, self.n)))
+                             value=_pick(value, self.lanes, self.n, rank)))
+
+    def fetch(self, c: Any, sid: int, m: Any, view: Any, method: str, args: tuple, result: Any) -> None:
+        """A texture read (Sample*, Load, ``t[i]``): its footprint for the recorded lanes
+        (coordinates, LOD, texels and weights), computed here so the fast path pays nothing."""
+        from .footprint import footprint
+
+        assert self.lanes is not None
+        active = self._active(m)
+        fp = footprint(view, method, args, result, self.lanes, active, quads=bool(c.quads))
+        self._add(TraceEvent(len(self.events), "fetch", sid, self.depth, active, value=fp))

@@ -1,0 +1,243 @@
+"""Texture-read footprints for the debugger: which texels a traced Sample/Load touched.
+
+The traced variant of generated code reports every texture read (``Recorder.fetch``); this
+module recomputes, for the few recorded lanes only, what the sampler did: the coordinates,
+the LOD (computed from the derivatives or given, then biased and clamped, D3D11.3 §7.18.11),
+the mip levels with their weights (§7.18.10), and every texel with its filter weight
+(§7.18.7-7.18.9, §7.18.12 for cube corners), using the sampling engine's own steps so the
+footprint is exactly the one the filtered result came from.  The result itself is the value
+the shader received.  Normal (untraced) runs never come here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import sampling as S
+from .resources import Sampler, TextureView
+
+F32 = np.float32
+
+#: argument names after (c, m) of each traced method, as runtime/resources.TextureView takes them
+_ARGS = {
+    "Sample": ("sampler", "coords", "offset", "clamp"),
+    "SampleBias": ("sampler", "coords", "bias", "offset", "clamp"),
+    "SampleGrad": ("sampler", "coords", "ddx", "ddy", "offset", "clamp"),
+    "SampleLevel": ("sampler", "coords", "lod", "offset"),
+    "SampleCmp": ("sampler", "coords", "ref", "offset", "clamp"),
+    "SampleCmpLevelZero": ("sampler", "coords", "ref", "offset"),
+    "Load": ("location", "sample_or_offset", "offset"),
+    "load": ("location",),
+}
+
+
+@dataclass
+class Texel:
+    """One texel a read used: array slice (cube: face, cubes x 6 + face), mip, address, weight."""
+
+    slice: int
+    mip: int
+    x: int
+    y: int
+    z: int
+    weight: float
+    border: bool = False            # off the texture: the sampler's border colour was used
+
+
+@dataclass
+class LaneFetch:
+    """What one lane's read did."""
+
+    coords: list[float] | list[int]
+    result: list[float] | float
+    lod: float | None = None         # LOD from derivatives (or SampleLevel's), before bias/clamps
+    clamped_lod: float | None = None  # after MipLODBias, srcLODBias and MinLOD/MaxLOD
+    mips: list[tuple[int, float]] = field(default_factory=list)   # (level, weight)
+    texels: list[Texel] = field(default_factory=list)
+    probes: int = 1                  # anisotropic filtering: probes along the line of anisotropy
+    out_of_bounds: bool = False      # Load outside the resource: 0 (§5.3.3 / 22.4.6)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"coords": self.coords, "result": self.result, "lod": self.lod,
+                "clamped_lod": self.clamped_lod, "mips": [list(m) for m in self.mips],
+                "texels": [vars(t).copy() for t in self.texels], "probes": self.probes,
+                "out_of_bounds": self.out_of_bounds}
+
+
+@dataclass
+class TextureFetch:
+    """A texture read of a traced statement: the method, the view and one LaneFetch per
+    recorded lane (None where the lane was inactive)."""
+
+    method: str
+    texture: str
+    dimension: str
+    filter: str | None
+    lanes: list[LaneFetch | None]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"method": self.method, "texture": self.texture, "dimension": self.dimension,
+                "filter": self.filter, "lanes": [None if f is None else f.to_json() for f in self.lanes]}
+
+
+def _at(v: Any, rank: int, lanes: np.ndarray) -> np.ndarray | None:
+    """The recorded lanes of a runtime value (uniform when ``ndim == rank``), lane-first."""
+    if v is None:
+        return None
+    a = np.asarray(v)
+    if a.ndim > rank:
+        return np.array(a[lanes])
+    return np.array(np.broadcast_to(a, (len(lanes),) + a.shape))
+
+
+def _floats(a: np.ndarray) -> Any:
+    return [float(x) for x in np.asarray(a, np.float64).reshape(-1)] if np.ndim(a) else float(a)
+
+
+def footprint(view: Any, method: str, args: tuple, result: Any, lanes: np.ndarray,
+              active: np.ndarray, *, quads: bool) -> TextureFetch:
+    """The footprint of ``view.hlsl_<method>(c, m, *args)`` for the recorded ``lanes``."""
+    if not isinstance(view, TextureView):
+        return TextureFetch(method, getattr(view, "name", "?"), "?", None, [None] * len(lanes))
+    tex = view.data
+    named = dict(zip(_ARGS[method], args, strict=False))
+    base = S._BASE_DIMS[tex.dimension]
+    coord_rank = 0 if view._coord_count() == 1 else 1
+    sampler = named.get("sampler")
+    desc = sampler.desc if isinstance(sampler, Sampler) else sampler
+    res = _at(result, 1 if method not in ("SampleCmp", "SampleCmpLevelZero") else 0, lanes)
+    if method in ("Load", "load"):
+        loc_rank = 0 if (method == "load" and tex.dimension == "1d" and not tex.is_array) else 1
+        loc = _at(named["location"], loc_rank, lanes)
+        per = _loads(tex, method, loc, named, lanes)
+    else:
+        coords = _at(named["coords"], coord_rank, lanes)
+        grads: dict[str, np.ndarray | None] = {}
+        if method in ("Sample", "SampleBias", "SampleCmp"):
+            full = np.asarray(named["coords"])
+            if full.ndim > coord_rank and quads:
+                dx, dy = S.quad_derivatives(full)
+                grads = {"ddx": np.array(dx[lanes]), "ddy": np.array(dy[lanes])}
+            else:
+                z = np.zeros_like(coords)
+                grads = {"ddx": z, "ddy": z}
+        elif method == "SampleGrad":
+            d_rank = 0 if base == 1 else 1
+            grads = {"ddx": _at(named["ddx"], d_rank, lanes), "ddy": _at(named["ddy"], d_rank, lanes)}
+        off_rank = 0 if base == 1 else 1
+        per = _samples(tex, desc, method, coords, grads, named, off_rank, lanes)
+    out: list[LaneFetch | None] = []
+    for k in range(len(lanes)):
+        if not bool(active[k]) or per[k] is None:
+            out.append(None)
+            continue
+        f = per[k]
+        f.result = _floats(res[k]) if res is not None else []
+        out.append(f)
+    return TextureFetch(method, view.name, tex.dimension, None if desc is None else desc.filter.name, out)
+
+
+def _texel_of(tex: S.TextureData, idx: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Flat texel index (a column of TextureData._planes) -> (slice, mip, x, y, z)."""
+    flat = tex._base.reshape(-1)
+    order = np.argsort(flat, kind="stable")
+    sub = order[np.searchsorted(flat[order], idx, side="right") - 1]
+    sl, mip = np.divmod(sub, tex._base.shape[1])
+    local = idx - flat[sub]
+    w = tex._dims[mip, 0]
+    h = tex._dims[mip, 1]
+    return sl, mip, local % w, (local // w) % h, local // (w * h)
+
+
+def _samples(tex: S.TextureData, desc: Any, method: str, coords: np.ndarray,
+             grads: dict[str, np.ndarray | None], named: dict[str, Any], off_rank: int,
+             lanes: np.ndarray) -> list[LaneFetch | None]:
+    """Sample* footprints: the same _prepare / LOD / mip selection / taps as sampling._run."""
+    n = len(lanes)
+    explicit = method in ("SampleLevel", "SampleCmpLevelZero")
+    lod_arg = _at(named.get("lod"), 0, lanes) if method == "SampleLevel" else (
+        np.zeros(n, F32) if method == "SampleCmpLevelZero" else None)
+    prep = S._prepare(tex, coords, method, offset=_at(named.get("offset"), off_rank, lanes),
+                      ddx=None if explicit else grads.get("ddx"),
+                      ddy=None if explicit else grads.get("ddy"), lod=lod_arg,
+                      bias=_at(named.get("bias"), 0, lanes),
+                      min_lod_clamp=_at(named.get("clamp"), 0, lanes))
+    lod = S._lod_inputs(tex, desc, prep, method, explicit)
+    _biased, clamped = S._clamp_lod(desc, lod.lod, prep.extra.get("bias"), prep.extra.get("min_lod_clamp"))
+    f = desc.filter
+    if f.is_anisotropic:
+        min_f = mag_f = mip_f = S.FilterType.LINEAR
+    else:
+        min_f, mag_f, mip_f = f.min_filter, f.mag_filter, f.mip_filter
+    if min_f == mag_f:
+        linear: bool | np.ndarray = min_f == S.FilterType.LINEAR
+    else:
+        linear = np.where(_biased <= 0, mag_f == S.FilterType.LINEAR, min_f == S.FilterType.LINEAR)
+    mips = S._select_mips(clamped, tex.mip_count, mip_f == S.FilterType.LINEAR)
+    count = np.ones(n, np.int64)
+    sites = [(prep.site, F32(1), np.ones(n, bool))]
+    if lod.ratio is not None:
+        count = np.clip(np.ceil(lod.ratio - F32(1.0 / 64)), 1, max(1, desc.max_anisotropy)).astype(np.int64)
+        if count.max() > 1:
+            assert lod.direction is not None and lod.major is not None
+            scale = np.array([tex.width, tex.height], F32)
+            step = (lod.direction * lod.major[:, None] / scale).astype(F32)
+            sites = []
+            for i in range(int(count.max())):
+                frac = ((F32(i) + F32(0.5)) / count.astype(F32) - F32(0.5)).astype(F32)
+                moved = prep.site._replace(coords=(prep.site.coords + frac[:, None] * step).astype(F32))
+                sites.append((moved, None, count > i))
+    per: list[LaneFetch] = [LaneFetch(_floats(coords[k]), [], float(lod.lod[k]), float(clamped[k]),
+                                      probes=int(count[k])) for k in range(n)]
+    for level, w_level in mips:
+        wl = np.ones(n, F32) if w_level is None else np.asarray(w_level, F32)
+        for k in range(n):
+            if wl[k] > 0:
+                per[k].mips.append((int(level[k]), float(wl[k])))
+        for site, _w, probe_on in sites:
+            for tap in S._level_taps(tex, desc, site, level, linear):
+                w = (np.ones(n, F32) if tap.weight is None else tap.weight) * wl / count.astype(F32)
+                sl, mip, x, y, z = _texel_of(tex, np.asarray(tap.idx, np.int64))
+                for k in range(n):
+                    if probe_on[k] and w[k] > 0:
+                        per[k].texels.append(Texel(int(sl[k]), int(mip[k]), int(x[k]), int(y[k]), int(z[k]),
+                                                   float(w[k]), bool(tap.border is not None and tap.border[k])))
+    return per
+
+
+def _loads(tex: S.TextureData, method: str, loc: np.ndarray, named: dict[str, Any],
+           lanes: np.ndarray) -> list[LaneFetch | None]:
+    """Load / ``t[i]``: one texel at an integer address (22.4.6), or out of bounds."""
+    n = len(lanes)
+    base = S._BASE_DIMS[tex.dimension]
+    loc = np.asarray(loc).astype(np.int64).reshape(n, -1)
+    if method == "load":
+        xyz, mip = loc[:, :base], np.zeros(n, np.int64)
+        sl = loc[:, base] if loc.shape[1] > base else np.zeros(n, np.int64)
+        off = None
+    elif tex.dimension == "2dms":
+        xyz, mip = loc[:, :base], np.zeros(n, np.int64)
+        sl = loc[:, base] if loc.shape[1] > base else np.zeros(n, np.int64)
+        off = _at(named.get("offset"), 1, lanes)
+    else:
+        xyz, mip = loc[:, :base], loc[:, -1]
+        sl = loc[:, base] if loc.shape[1] > base + 1 else np.zeros(n, np.int64)
+        off = _at(named.get("sample_or_offset"), 0 if base == 1 else 1, lanes)
+    if off is not None:
+        xyz = xyz + np.asarray(off, np.int64).reshape(n, -1)
+    out: list[LaneFetch | None] = []
+    for k in range(n):
+        m = int(mip[k])
+        ok = 0 <= m < tex.mip_count and 0 <= int(sl[k]) < tex.slice_count
+        dims = tex._dims[m] if ok else (0, 0, 0)
+        a = [int(v) for v in xyz[k]] + [0] * (3 - base)
+        ok = ok and all(0 <= a[i] < int(dims[i]) for i in range(base))
+        f = LaneFetch([int(v) for v in loc[k]], [], lod=None, clamped_lod=None, out_of_bounds=not ok)
+        if ok:
+            f.mips = [(m, 1.0)]
+            f.texels = [Texel(int(sl[k]), m, a[0], a[1], a[2], 1.0)]
+        out.append(f)
+    return out
