@@ -73,9 +73,20 @@ def build_parser() -> argparse.ArgumentParser:
     tp = sub.add_parser("trace", help="trace the pixel shader of a captured draw at one pixel")
     tp.add_argument("source", help="a capture (.hlslcap), a Python scene script or a lesson id (3.3) to capture first")
     tp.add_argument("--event", type=int, default=None, help="the draw's event id (default: the last draw)")
-    tp.add_argument("--pixel", required=True, help="X,Y")
+    what = tp.add_mutually_exclusive_group(required=True)
+    what.add_argument("--pixel", help="X,Y: the pixel-shader invocations covering the pixel")
+    what.add_argument("--vertex", type=int, help="N: the vertex shader for the draw's vertex N (0..count-1)")
+    what.add_argument("--primitive", type=int, help="N: the geometry shader for input primitive N (SV_PrimitiveID)")
+    tp.add_argument("--instance", type=int, default=0, help="with --vertex/--primitive: the draw instance (0)")
     tp.add_argument("--json", action="store_true", help="the documented trace format")
     tp.add_argument("--size", default="800x600", help="a lesson's picture size, WIDTHxHEIGHT (800x600)")
+    mp = sub.add_parser("mesh", help="the vertices of a captured draw: VS inputs/outputs, GS outputs, positions")
+    mp.add_argument("source", help="a capture (.hlslcap), a Python scene script or a lesson id (3.3) to capture first")
+    mp.add_argument("--event", type=int, default=None, help="the draw's event id (default: the last draw)")
+    mp.add_argument("--stage", choices=("vs", "gs"), default="vs", help="which stage's vertices (vs)")
+    mp.add_argument("--limit", type=int, default=None, metavar="K", help="print the first K rows only")
+    mp.add_argument("--json", action="store_true", help="the table as JSON")
+    mp.add_argument("--size", default="800x600", help="a lesson's picture size, WIDTHxHEIGHT (800x600)")
     cp = sub.add_parser("capture", help="run a Python scene script and capture its device calls")
     cp.add_argument("script", help="a script that draws with hlslpy.create_device(), or a lesson id (3.3)")
     cp.add_argument("-o", "--out", required=True, help="capture file to write (.hlslcap)")
@@ -111,6 +122,8 @@ def _main(argv: Sequence[str] | None = None) -> int:
         return _tutorial(args)
     if args.command == "trace":
         return _trace(args)
+    if args.command == "mesh":
+        return _mesh(args)
     return 2  # pragma: no cover - argparse rejects unknown commands
 
 
@@ -259,33 +272,22 @@ def _tutorial(args: argparse.Namespace) -> int:
 
 
 def _trace(args: argparse.Namespace) -> int:
-    from pathlib import Path
 
     from . import tutorial as tut
-    from .debug.capture import Capture, CaptureError
+    from .debug.capture import CaptureError
     from .debug.pixel import trace_pixel
-    from .debug.trace import _lane
 
     out = _console(stderr=False)
     err = _console(stderr=True)
+    if args.vertex is not None or args.primitive is not None:
+        return _trace_vertex(args, out, err)
     try:
         x, y = (int(v) for v in args.pixel.split(","))
     except ValueError:
         err.print(f"hlslpy trace: error: --pixel {args.pixel!r}: expected X,Y", markup=False)
         return 2
-    src = Path(args.source)
     try:
-        if src.suffix == ".hlslcap" or (src.is_file() and src.suffix != ".py"):
-            cap = Capture.load(src)
-        else:
-            cap = _record(args.source, args.size)
-        event = args.event
-        if event is None:
-            draws = [e.id for e in cap.events if e.call.startswith("draw")]
-            if not draws:
-                err.print(f"error: {src} has no draw calls", markup=False)
-                return 1
-            event = draws[-1]
+        cap, event = _draw_of(args)
         pt = trace_pixel(cap, event, x, y)
     except CompileError as e:
         for d in e.diagnostics:
@@ -306,20 +308,155 @@ def _trace(args: argparse.Namespace) -> int:
     for k, f in enumerate(pt.fragments):
         out.print(f"[bold]fragment {k}[/bold]: primitive {f.primitive}, lane {f.lane} of its quad"
                   f"{'' if f.covered else ' (helper: not covered)'}")
-        tr = f.trace
-        if tr is None:
+        if f.trace is not None:
+            _print_trace(out, f.trace, f.lane)
+    return 0
+
+
+def _draw_of(args: argparse.Namespace) -> tuple[Any, int]:
+    """The capture named by ``args.source`` (loaded, or recorded from a script or lesson) and the
+    draw ``args.event`` (default: the last draw)."""
+    from pathlib import Path
+
+    from .debug.capture import Capture, CaptureError
+
+    src = Path(args.source)
+    if src.suffix == ".hlslcap" or (src.is_file() and src.suffix != ".py"):
+        cap = Capture.load(src)
+    else:
+        cap = _record(args.source, args.size)
+    if args.event is not None:
+        return cap, args.event
+    draws = [e.id for e in cap.events if e.call.startswith("draw")]
+    if not draws:
+        raise CaptureError(f"{src} has no draw calls")
+    return cap, draws[-1]
+
+
+def _print_trace(out: Console, tr: Any, lane: int) -> None:
+    """The annotated source of one traced invocation: each executed line with the values it
+    wrote for ``lane`` (dimmed where the lane was inactive), emitted vertices, texture reads."""
+    from .debug.trace import _lane
+
+    for s_ in tr.steps:
+        if s_.span is None or s_.kind in ("enter", "leave"):
             continue
-        for s_ in tr.steps:
-            if s_.span is None or s_.kind in ("enter", "leave"):
-                continue
-            text = (tr.shader.sources.line(s_.span.file, s_.span.line) or "").strip()
-            active = bool(s_.active[f.lane])
-            vals = ", ".join(f"{w.name} = {_fmt(_lane(w.after, f.lane))}" for w in s_.writes)
-            extra = f"  [{s_.kind}{' ' + str(s_.iteration) if s_.iteration else ''}]" if s_.kind != "step" else ""
-            line = f"{s_.span.line:4d}  {text}{extra}" + (f"   -> {vals}" if vals else "")
-            out.print(line, style=None if active else "dim", markup=False)
-        outs = {k2: _fmt(_lane(v, f.lane)) for k2, v in tr.outputs.items()}
-        out.print(f"  outputs: {outs}", markup=False)
+        text = (tr.shader.sources.line(s_.span.file, s_.span.line) or "").strip()
+        active = bool(s_.active[lane])
+        vals = ", ".join(f"{w.name} = {_fmt(_lane(w.after, lane))}" for w in s_.writes)
+        if s_.kind == "append" and s_.value is not None:
+            vals = f"emits {_fmt(_lane(s_.value, lane))}"
+        extra = f"  [{s_.kind}{' ' + str(s_.iteration) if s_.iteration else ''}]" if s_.kind != "step" else ""
+        line = f"{s_.span.line:4d}  {text}{extra}" + (f"   -> {vals}" if vals else "")
+        out.print(line, style=None if active else "dim", markup=False)
+        for fe in s_.fetches:
+            lf = fe.lanes[lane] if lane < len(fe.lanes) else None
+            if lf is not None and active:
+                out.print("        " + _fetch_text(fe, lf), markup=False)
+    if getattr(tr, "emitted", None) is not None:       # a GS invocation: its emitted vertices
+        n = next((len(v) for v in tr.outputs.values()), 0)
+        out.print(f"  emitted {n} vertices:", markup=False)
+        for i in range(n):
+            out.print(f"    {i}: " + ", ".join(f"{k2} = {_fmt(v[i])}" for k2, v in tr.outputs.items()), markup=False)
+        return
+    outs = {k2: _fmt(_lane(v, lane)) for k2, v in tr.outputs.items()}
+    out.print(f"  outputs: {outs}", markup=False)
+
+
+def _fetch_text(fe: Any, lf: Any) -> str:
+    lod = "" if lf.lod is None else f" lod {lf.lod:.4g} -> {lf.clamped_lod:.4g}"
+    mips = ", ".join(f"mip {m} x{w:.4g}" for m, w in lf.mips)
+    texels = " ".join(f"[{'face' if fe.dimension == 'cube' else 'slice'} {t.slice} mip {t.mip} ({t.x},{t.y}"
+                      f"{',' + str(t.z) if fe.dimension == '3d' else ''}) w {t.weight:.4g}"
+                      f"{' border' if t.border else ''}]" for t in lf.texels[:16])
+    more = f" ... {len(lf.texels) - 16} more" if len(lf.texels) > 16 else ""
+    probes = f" {lf.probes} probes" if lf.probes > 1 else ""
+    oob = " out of bounds: 0" if lf.out_of_bounds else ""
+    return (f"{fe.texture}.{fe.method} at {_fmt(lf.coords)}{lod}{probes}; {mips}{oob}; texels {texels}{more}"
+            f" -> {_fmt(lf.result)}")
+
+
+def _trace_vertex(args: argparse.Namespace, out: Console, err: Console) -> int:
+    from . import tutorial as tut
+    from .debug.capture import CaptureError
+    from .debug.vertex import trace_primitive, trace_vertex
+
+    try:
+        cap, event = _draw_of(args)
+        if args.vertex is not None:
+            tr = trace_vertex(cap, event, args.vertex, args.instance)
+            head = f"[bold]vertex {args.vertex}[/bold], instance {args.instance} (event {event})"
+        else:
+            tr = trace_primitive(cap, event, args.primitive, args.instance)
+            head = f"[bold]primitive {args.primitive}[/bold], instance {args.instance} (event {event})"
+    except CompileError as e:
+        for d in e.diagnostics:
+            _print_diag(err, d, e.sources)
+        return 1
+    except (CaptureError, OSError, tut.TutorialError) as e:
+        err.print(f"error: {e}", markup=False)
+        return 1
+    if args.json:
+        what = {"vertex": args.vertex} if args.vertex is not None else {"primitive": args.primitive}
+        print(json.dumps({"event": event, **what, "instance": args.instance, "trace": tr.to_json()}, indent=1))
+        return 0
+    out.print(head)
+    _print_trace(out, tr, 0)
+    return 0
+
+
+def _mesh(args: argparse.Namespace) -> int:
+    from rich.table import Table
+
+    from . import tutorial as tut
+    from .debug.capture import CaptureError
+    from .debug.vertex import mesh_table
+
+    out = _console(stderr=False)
+    err = _console(stderr=True)
+    if args.limit is not None and args.limit < 0:
+        err.print(f"hlslpy mesh: error: --limit {args.limit}: expected a count >= 0", markup=False)
+        return 2
+    try:
+        cap, event = _draw_of(args)
+        mt = mesh_table(cap, event)
+    except CompileError as e:
+        for d in e.diagnostics:
+            _print_diag(err, d, e.sources)
+        return 1
+    except (CaptureError, OSError, tut.TutorialError) as e:
+        err.print(f"error: {e}", markup=False)
+        return 1
+    st = mt.vs if args.stage == "vs" else mt.gs
+    if st is None:
+        err.print(f"error: event {event} has no geometry shader bound; its vertices are the VS's (--stage vs)",
+                  markup=False)
+        return 1
+    k = st.rows if args.limit is None else min(args.limit, st.rows)
+    if args.json:
+        data = mt.to_json()
+        for name in ("vs", "gs"):
+            t = data[name]
+            if t is not None and args.limit is not None:
+                t["columns"] = {c: v[:args.limit] for c, v in t["columns"].items()}
+                t["clip"] = None if t["clip"] is None else t["clip"][:args.limit]
+                t["screen"] = None if t["screen"] is None else t["screen"][:args.limit]
+        print(json.dumps(data, indent=1))
+        return 0
+    table = Table(title=f"event {event}: {args.stage.upper()} {'inputs and outputs' if args.stage == 'vs' else 'outputs'}"
+                        f" ({st.rows} vertices, {mt.topology})")
+    # the clip-space position is the SV_Position output column already; screen = x, y, z in the target
+    names = list(st.columns) + (["screen"] if st.screen is not None else [])
+    for n in names:
+        table.add_column(n, justify="right" if n in ("vertex", "instance", "index", "primitive") else "left")
+    for r in range(k):
+        row = [_fmt(st.columns[n][r]) for n in st.columns]
+        if st.screen is not None:
+            row.append(_fmt(st.screen[r][:3]))
+        table.add_row(*row)
+    out.print(table)
+    if k < st.rows:
+        out.print(f"({st.rows - k} more rows; --limit to change)")
     return 0
 
 

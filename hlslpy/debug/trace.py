@@ -85,6 +85,8 @@ class ShaderTrace:
         pending: list[tuple[int, TextureFetch]] = []   # (call depth, read) until its statement
         for ev in rec.events:
             if ev.kind == "fetch":          # belongs to the statement that made the read
+                if 0 <= ev.sid < len(mod.spans):
+                    ev.value.texture = self._object_text(mod.spans[ev.sid]) or ev.value.texture
                 pending.append((ev.depth, ev.value))
                 continue
             span = None
@@ -111,6 +113,17 @@ class ShaderTrace:
                 step.fetches = [fp for d, fp in pending if d == ev.depth]
                 pending = [(d, fp) for d, fp in pending if d != ev.depth]
             self.steps.append(step)
+
+    def _object_text(self, span: Span) -> str | None:
+        """The texture expression of a read (``diffuse_map`` of ``diffuse_map.Sample(...)``)."""
+        text = self.shader.sources.line(span.file, span.line) if hasattr(self.shader, "sources") else None
+        if not text:
+            return None
+        head = text[span.column - 1:]
+        for i, ch in enumerate(head):
+            if ch == "." or (ch == "[" and i > 0 and head[:i].strip().isidentifier()):
+                return head[:i].strip() or None
+        return None
 
     # ---------------------------------------------------------------- time travel
     def values_at(self, step: int) -> dict[str, Any]:
