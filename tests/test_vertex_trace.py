@@ -296,3 +296,49 @@ def test_cli_mesh_table(capsys):
     assert len(data["vs"]["columns"]["in.POSITION"]) == 2 and data["gs"]["rows"] == 18
     assert main(["mesh", "2.6", "--size", "64x48", "--stage", "gs"]) == 1
     assert "no geometry shader" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------------------- probe runs
+
+@pytest.mark.parametrize("lesson,pixel", [("3.3", (40, 30)), ("2.9", (40, 30)), ("2.10", (41, 31)), ("4.1", (43, 36)), ("4.4", (31, 48))])
+def test_pixel_probe_under_the_quad_scissor_sees_what_the_whole_draw_sees(lesson, pixel):
+    """The probe run is scissored to the pixel's quad (§15.7): the quads at the pixel keep
+    their primitives, coverage and interpolated inputs bit for bit."""
+    from hlslpy.debug.capture import probe_draw
+    from hlslpy.debug.pixel import PixelProbe
+
+    les = tut.lesson(lesson)
+    cap = capture(lambda: les.render(width=80, height=60, time=1.0 if les.animated else 0.0))
+    ev = _last_draw(cap)
+    whole, quad = PixelProbe(*pixel), PixelProbe(*pixel)
+    probe_draw(cap, ev, whole, "test")
+    x, y = pixel
+    probe_draw(cap, ev, quad, "test", scissor=(x & ~1, y & ~1, (x & ~1) + 2, (y & ~1) + 2))
+    assert whole.fragments, f"lesson {lesson}: pick a pixel the draw covers"
+    assert [(f.primitive, f.lane, f.covered) for f in whole.fragments] == \
+        [(f.primitive, f.lane, f.covered) for f in quad.fragments]
+    for a, b in zip(whole.fragments, quad.fragments, strict=True):
+        assert a.inputs.keys() == b.inputs.keys()
+        for k in a.inputs:
+            assert np.array_equal(_bits(a.inputs[k]), _bits(b.inputs[k])), k
+
+
+def test_the_kept_replay_is_restored_after_every_probe_run():
+    from hlslpy.debug.capture import replay
+    from hlslpy.pipeline.resources import Texture2D
+
+    les = tut.lesson("3.3")
+    cap = capture(lambda: les.render(width=80, height=60))
+    ev = _last_draw(cap)
+    first = trace_pixel(cap, ev, 40, 30).traces[-1].outputs
+    trace_pixel(cap, ev, 20, 25)
+    trace_vertex(cap, ev, 5)
+    again = trace_pixel(cap, ev, 40, 30).traces[-1].outputs
+    for k in first:
+        assert np.array_equal(_bits(first[k]), _bits(again[k]))
+    from hlslpy.debug import capture as capmod
+    kept = capmod._BEFORE["replay"]
+    fresh = replay(cap, until=ev - 1)
+    for oid, obj in fresh.objects.items():
+        if isinstance(obj, Texture2D):
+            assert np.array_equal(np.asarray(kept.objects[oid].raw), np.asarray(obj.raw)), oid

@@ -400,23 +400,93 @@ def replay(capture: Capture, until: int | None = None) -> Replay:
     return Replay(dev, ctx, objects, last)
 
 
-def probe_draw(capture: Capture, event_id: int, probe: Any, purpose: str) -> Replay:
-    """Replay up to draw ``event_id`` and run that draw with ``probe`` installed as
-    ``PipelineState.probe`` (the debugger's hook into one draw); ``purpose`` words the error
-    when the event is not a draw ("pixel traces")."""
+def probe_draw(capture: Capture, event_id: int, probe: Any, purpose: str, *,
+               scissor: tuple[int, int, int, int] | None = None) -> Replay:
+    """Run draw ``event_id`` with ``probe`` installed as ``PipelineState.probe`` (the debugger's
+    hook into one draw) on the state just before it; ``purpose`` words the error when the event
+    is not a draw ("pixel traces").
+
+    The replayed state before the draw is kept (one capture at a time) and the draw's outputs —
+    render targets, depth/stencil, UAVs and their hidden counters — are put back afterwards, so
+    a second question about the same draw costs one draw, not a replay of the frame.
+    ``scissor`` (left, top, right, bottom) restricts rasterization for this run only (ANDed
+    with the draw's own scissor rectangles, §15.7): a pixel probe needs the quads at its pixel
+    only, and a quad's inputs, coverage and derivatives do not depend on the other pixels."""
     if not 0 <= event_id < len(capture.events):
         raise CaptureError(f"event {event_id} does not exist (the capture has {len(capture.events)} events)")
     ev = capture.events[event_id]
     if not ev.call.startswith("draw"):
         raise CaptureError(f"event {event_id} is {ev.name}, not a draw; {purpose} need a Draw* event")
-    r = replay(capture, until=event_id - 1)
-    r.context.state.probe = probe
+    r = _replay_before(capture, event_id)
+    state = r.context.state
+    saved = _save_outputs(state)
+    kept = (state.rasterizer, list(state.scissor_rects))
+    if scissor is not None:
+        _restrict(state, scissor)
+    state.probe = probe
     try:
         dec = _Decoder(capture, r.objects)
         getattr(r.context, ev.call)(*[dec(a) for a in ev.args], **{k: dec(v) for k, v in ev.kwargs.items()})
     finally:
-        r.context.state.probe = None
+        state.probe = None
+        state.rasterizer, state.scissor_rects = kept[0], kept[1]
+        _restore_outputs(saved)
+        r.context._depth_cache.clear()
     return r
+
+
+_BEFORE: dict[str, Any] = {}          # {"capture", "events", "event", "replay"}: the last state kept
+
+
+def _replay_before(capture: Capture, event_id: int) -> Replay:
+    b = _BEFORE
+    if b.get("capture") is capture and b.get("events") == len(capture.events) and b.get("event") == event_id:
+        return b["replay"]
+    r = replay(capture, until=event_id - 1)
+    _BEFORE.clear()
+    _BEFORE.update(capture=capture, events=len(capture.events), event=event_id, replay=r)
+    return r
+
+
+def _save_outputs(state: Any) -> list[tuple[Any, list[np.ndarray], list[tuple[Any, int]]]]:
+    """Copies of what a draw may write: the bound RTVs', DSV's and UAVs' resources."""
+    views = [v for v in list(state.render_targets) + [state.depth_stencil_view] + list(state.om_uavs)
+             if v is not None]
+    out = []
+    seen: set[int] = set()
+    for v in views:
+        res = v.resource
+        if id(res) in seen:
+            continue
+        seen.add(id(res))
+        arrays = [res.data] if hasattr(res, "data") and not hasattr(res, "subresources") else list(res.subresources)
+        counters = [(u, u.counter) for u in state.om_uavs if u is not None and u.resource is res]
+        out.append((res, [a.copy() for a in arrays], counters))
+    return out
+
+
+def _restore_outputs(saved: list[tuple[Any, list[np.ndarray], list[tuple[Any, int]]]]) -> None:
+    for res, arrays, counters in saved:
+        live = [res.data] if hasattr(res, "data") and not hasattr(res, "subresources") else list(res.subresources)
+        for dst, src in zip(live, arrays, strict=True):
+            dst[...] = src
+        for u, c in counters:
+            u.counter = c
+        res.touch()
+
+
+def _restrict(state: Any, rect: tuple[int, int, int, int]) -> None:
+    from ..pipeline.states import RasterizerDesc
+
+    rs = state.rasterizer or RasterizerDesc()
+    x0, y0, x1, y1 = rect
+    if rs.scissor_enable:       # a viewport without a rectangle stays empty, as in the draw
+        rects = [(max(a, x0), max(b, y0), max(max(a, x0), min(c, x1)), max(max(b, y0), min(d, y1)))
+                 for a, b, c, d in state.scissor_rects]
+    else:
+        rects = [rect] * 16
+    state.rasterizer = dataclasses.replace(rs, scissor_enable=True)
+    state.scissor_rects = rects
 
 
 def _write_back(res: Any, sub: int, raw: np.ndarray) -> None:

@@ -72,7 +72,8 @@ class PixelTrace:
 def trace_pixel(capture: Capture, event_id: int, x: int, y: int) -> PixelTrace:
     """Trace the pixel shader of draw ``event_id`` at pixel (x, y) (see the module docstring)."""
     probe = PixelProbe(int(x), int(y))
-    probe_draw(capture, event_id, probe, "pixel traces")
+    qx, qy = int(x) & ~1, int(y) & ~1                 # the 2x2 quad of the pixel (16.2)
+    probe_draw(capture, event_id, probe, "pixel traces", scissor=(qx, qy, qx + 2, qy + 2))
     for f in probe.fragments:
         if f.covered:
             f.trace = trace_run(probe.shader, f.inputs, quads=True, lane=f.lane,

@@ -1,0 +1,98 @@
+"""Time the debugger's pixel trace on every lesson of the book (run by hand, not a test).
+
+    python benchmarks/bench_trace.py [--size 800x600] [--pixels 5] [--lesson 3.3 ...]
+
+For each lesson: capture its render (not timed), find the pixels the last draw covers (a
+coverage probe on that draw, not timed), then time ``trace_pixel`` — the draw with the pixel
+probe, scissored to the pixel's quad, and the traced re-run of the quads — at a few of those
+pixels, spread over the draw's footprint.  The first question about a draw also replays the
+frame up to it (printed apart: "first trace"); later ones reuse that state.  Prints the median
+per lesson (and the minimum of its pixels: the machine is shared, so the minimum is the least
+noisy figure) and the worst lesson.  Also times ``trace_vertex`` of the draw's first vertex.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # run from a source checkout
+
+from hlslpy import tutorial as tut  # noqa: E402
+from hlslpy.debug.capture import _BEFORE, capture, probe_draw, replay  # noqa: E402
+from hlslpy.debug.pixel import trace_pixel  # noqa: E402
+from hlslpy.debug.vertex import trace_vertex  # noqa: E402
+
+
+class CoverageProbe:
+    """A pixel probe that keeps every covered (x, y) of the draw."""
+
+    def __init__(self) -> None:
+        self.xy: list[np.ndarray] = []
+
+    def record(self, stage: Any, fr: Any, inputs: Any, covered: np.ndarray) -> None:
+        cov = np.asarray(covered).reshape(-1)
+        xy = np.stack([np.asarray(fr.x).reshape(-1), np.asarray(fr.y).reshape(-1)], axis=1)
+        self.xy.append(xy[cov])
+
+
+def covered_pixels(cap: Any, event: int, k: int) -> list[tuple[int, int]]:
+    probe = CoverageProbe()
+    probe_draw(cap, event, probe, "benchmarks")
+    if not probe.xy:
+        return []
+    xy = np.unique(np.concatenate(probe.xy), axis=0)
+    pick = np.linspace(0, len(xy) - 1, k + 2)[1:-1].round().astype(int)    # spread, no edges
+    return [(int(x), int(y)) for x, y in xy[pick]]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--size", default="800x600")
+    ap.add_argument("--pixels", type=int, default=5)
+    ap.add_argument("--lesson", action="append", default=None)
+    args = ap.parse_args()
+    w, h = tut.parse_size(args.size)
+    lessons = [les for les in tut.lessons() if les.has_scene and (not args.lesson or les.id in args.lesson)]
+    rows = []
+    for les in lessons:
+        cap = capture(lambda les=les: les.render(width=w, height=h, time=1.0 if les.animated else 0.0))
+        draws = [e.id for e in cap.events if e.call.startswith("draw")]
+        if not draws:
+            continue
+        ev = draws[-1]
+        replay(cap, until=ev - 1)                  # not timed: warms the compile cache
+        pixels = covered_pixels(cap, ev, args.pixels)
+        if not pixels:
+            print(f"{les.id:6s} event {ev}: the draw covers no pixel")
+            continue
+        _BEFORE.clear()                            # the first question replays the frame
+        t = time.perf_counter()
+        trace_pixel(cap, ev, *pixels[0])
+        cold = (time.perf_counter() - t) * 1000
+        times = []
+        for x, y in pixels:
+            t = time.perf_counter()
+            trace_pixel(cap, ev, x, y)
+            times.append((time.perf_counter() - t) * 1000)
+        t = time.perf_counter()
+        trace_vertex(cap, ev, 0)
+        tv = (time.perf_counter() - t) * 1000
+        med = statistics.median(times)
+        rows.append((med, les.id))
+        print(f"{les.id:6s} event {ev:4d}  {len(cap.events):4d} events  first trace (replays the frame) "
+              f"{cold:7.1f} ms  then per pixel: median {med:6.1f} ms, min {min(times):6.1f} ms;  "
+              f"vertex trace {tv:6.1f} ms", flush=True)
+    if rows:
+        worst = max(rows)
+        print(f"worst lesson: {worst[1]} ({worst[0]:.1f} ms median per pixel trace at {args.size})")
+
+
+if __name__ == "__main__":
+    main()
