@@ -379,6 +379,7 @@ def _fetch_text(fe: Any, lf: Any) -> str:
 def _trace_vertex(args: argparse.Namespace, out: Console, err: Console) -> int:
     from . import tutorial as tut
     from .debug.capture import CaptureError
+    from .debug.trace import _lane
     from .debug.vertex import trace_primitive, trace_vertex
 
     try:
@@ -401,6 +402,9 @@ def _trace_vertex(args: argparse.Namespace, out: Console, err: Console) -> int:
         print(json.dumps({"event": event, **what, "instance": args.instance, "trace": tr.to_json()}, indent=1))
         return 0
     out.print(head)
+    ins = {k: _fmt(_lane(v, 0)) for k, v in tr.inputs.items()} if args.vertex is not None else None
+    if ins:
+        out.print(f"  inputs (as the input assembler fetched them): {ins}", markup=False)
     _print_trace(out, tr, 0)
     return 0
 
