@@ -417,9 +417,9 @@ def probe_draw(capture: Capture, event_id: int, probe: Any, purpose: str, *,
     ev = capture.events[event_id]
     if not ev.call.startswith("draw"):
         raise CaptureError(f"event {event_id} is {ev.name}, not a draw; {purpose} need a Draw* event")
-    r = _replay_before(capture, event_id)
+    r, saved = _replay_before(capture, event_id)
     state = r.context.state
-    saved = _save_outputs(state)
+    _prime_depth(r.context, _BEFORE["depth"])
     kept = (state.rasterizer, list(state.scissor_rects))
     if scissor is not None:
         _restrict(state, scissor)
@@ -435,20 +435,46 @@ def probe_draw(capture: Capture, event_id: int, probe: Any, purpose: str, *,
     return r
 
 
-_BEFORE: dict[str, Any] = {}          # {"capture", "events", "event", "replay"}: the last state kept
+_BEFORE: dict[str, Any] = {}     # the last state kept: capture, events, event, replay, outputs
 
 
-def _replay_before(capture: Capture, event_id: int) -> Replay:
+def _replay_before(capture: Capture, event_id: int) -> tuple[Replay, list[Any]]:
+    """The replayed state just before ``event_id`` and copies of what its draw may write."""
     b = _BEFORE
     if b.get("capture") is capture and b.get("events") == len(capture.events) and b.get("event") == event_id:
-        return b["replay"]
+        return b["replay"], b["outputs"]
     r = replay(capture, until=event_id - 1)
     _BEFORE.clear()
-    _BEFORE.update(capture=capture, events=len(capture.events), event=event_id, replay=r)
-    return r
+    _BEFORE.update(capture=capture, events=len(capture.events), event=event_id, replay=r,
+                   outputs=_save_outputs(r.context.state), depth=_decoded_depth(r.context.state))
+    return r, _BEFORE["outputs"]
 
 
-def _save_outputs(state: Any) -> list[tuple[Any, list[np.ndarray], list[tuple[Any, int]]]]:
+def _decoded_depth(state: Any) -> list[tuple[Any, Any, Any]]:
+    """The bound depth/stencil view's slices as the output merger decodes them, kept so each
+    probe run starts from a copy instead of decoding the bytes again."""
+    from ..pipeline.draw import _ds_key, depth_target
+
+    dsv = state.depth_stencil_view
+    if dsv is None:
+        return []
+    tex = dsv.resource
+    out = []
+    for s in range(dsv.array_size):
+        idx = tex.subresource_index(dsv.mip_slice, dsv.first_array_slice + s)
+        out.append(((id(tex), idx), _ds_key(dsv), depth_target(dsv, None, s)))
+    return out
+
+
+def _prime_depth(context: Any, decoded: list[tuple[Any, Any, Any]]) -> None:
+    from ..pipeline.output_merger import DepthStencilTarget
+
+    for key, version, t in decoded:
+        copy = DepthStencilTarget(t.depth.copy(), None if t.stencil is None else t.stencil.copy(), t.format)
+        context._depth_cache[key] = (version, copy)
+
+
+def _save_outputs(state: Any) -> list[tuple[Any, list[np.ndarray], list[tuple[Any, int]], int]]:
     """Copies of what a draw may write: the bound RTVs', DSV's and UAVs' resources."""
     views = [v for v in list(state.render_targets) + [state.depth_stencil_view] + list(state.om_uavs)
              if v is not None]
@@ -459,20 +485,25 @@ def _save_outputs(state: Any) -> list[tuple[Any, list[np.ndarray], list[tuple[An
         if id(res) in seen:
             continue
         seen.add(id(res))
-        arrays = [res.data] if hasattr(res, "data") and not hasattr(res, "subresources") else list(res.subresources)
+        arrays = list(res.subresources) if hasattr(res, "storage") else [res.data]
         counters = [(u, u.counter) for u in state.om_uavs if u is not None and u.resource is res]
-        out.append((res, [a.copy() for a in arrays], counters))
+        out.append((res, [a.copy() for a in arrays], counters, res.version))
     return out
 
 
-def _restore_outputs(saved: list[tuple[Any, list[np.ndarray], list[tuple[Any, int]]]]) -> None:
-    for res, arrays, counters in saved:
-        live = [res.data] if hasattr(res, "data") and not hasattr(res, "subresources") else list(res.subresources)
+def _restore_outputs(saved: list[tuple[Any, list[np.ndarray], list[tuple[Any, int]], int]]) -> None:
+    for res, arrays, counters, version in saved:
+        if hasattr(res, "storage"):
+            # a texture: its own arrays, without first applying the draw's deferred depth write
+            live = [res.storage(i) for i in range(len(arrays))]
+            res.subresources = live                  # drops the deferred writes, same arrays
+        else:
+            live = [res.data]
         for dst, src in zip(live, arrays, strict=True):
             dst[...] = src
         for u, c in counters:
             u.counter = c
-        res.touch()
+        res.version = version      # the bytes are those of that version again (caches stay valid)
 
 
 def _restrict(state: Any, rect: tuple[int, int, int, int]) -> None:
