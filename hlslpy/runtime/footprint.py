@@ -192,6 +192,7 @@ def _samples(tex: S.TextureData, desc: Any, method: str, coords: np.ndarray,
                 sites.append((moved, None, count > i))
     per: list[LaneFetch] = [LaneFetch(_floats(coords[k]), [], float(lod.lod[k]), float(clamped[k]),
                                       probes=int(count[k])) for k in range(n)]
+    idx, weight, border = [], [], []                  # per tap: (n,) each, in the filter's order
     for level, w_level in mips:
         wl = np.ones(n, F32) if w_level is None else np.asarray(w_level, F32)
         for k in range(n):
@@ -200,11 +201,16 @@ def _samples(tex: S.TextureData, desc: Any, method: str, coords: np.ndarray,
         for site, _w, probe_on in sites:
             for tap in S._level_taps(tex, desc, site, level, linear):
                 w = (np.ones(n, F32) if tap.weight is None else tap.weight) * wl / count.astype(F32)
-                sl, mip, x, y, z = _texel_of(tex, np.asarray(tap.idx, np.int64))
-                for k in range(n):
-                    if probe_on[k] and w[k] > 0:
-                        per[k].texels.append(Texel(int(sl[k]), int(mip[k]), int(x[k]), int(y[k]), int(z[k]),
-                                                   float(w[k]), bool(tap.border is not None and tap.border[k])))
+                idx.append(np.asarray(tap.idx, np.int64))
+                weight.append(np.where(probe_on, w, F32(0)))
+                border.append(np.zeros(n, bool) if tap.border is None else np.asarray(tap.border))
+    if idx:
+        where = _texel_of(tex, np.stack(idx))             # each (taps, n)
+        w_all, b_all = np.stack(weight), np.stack(border)
+        for k in range(n):
+            for t in np.flatnonzero(w_all[:, k] > 0):
+                per[k].texels.append(Texel(*(int(a[t, k]) for a in where), float(w_all[t, k]),
+                                           bool(b_all[t, k])))
     return per
 
 
