@@ -238,7 +238,12 @@ class ShaderTrace:
         """The documented trace format (lists and numbers only).
 
         Every value is lane-first: one entry per recorded lane (uniform values repeated), and
-        ``lane`` is the traced lane's index among them.
+        ``lane`` is the traced lane's index among them.  A step may carry ``value`` (the vertex
+        an ``append`` emits, the value a ``return`` returns) and ``fetches`` (its texture reads:
+        method, texture, dimension, filter and per recorded lane the coordinates, ``lod`` and
+        ``clamped_lod``, ``mips`` as [level, weight], ``texels`` as {slice, mip, x, y, z,
+        weight, border} and the ``result``; null for an inactive lane).  A geometry-shader
+        trace's ``outputs`` are the vertices the invocation emitted, in emission order.
         """
         return {
             "entry": self.shader.entry, "profile": self.shader.profile, "lane": self.lane,
