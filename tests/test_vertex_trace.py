@@ -342,3 +342,19 @@ def test_the_kept_replay_is_restored_after_every_probe_run():
     for oid, obj in fresh.objects.items():
         if isinstance(obj, Texture2D):
             assert np.array_equal(np.asarray(kept.objects[oid].raw), np.asarray(obj.raw)), oid
+
+
+def test_cube_shadow_gs_appends_inside_its_loops():
+    """Appendix 7's GS (lesson 4.4) loops over the 6 cube faces and the 3 vertices: 18 Appends
+    and 6 RestartStrips per triangle, each vertex tagged with its face (SV_RenderTargetArrayIndex)."""
+    les = tut.lesson("4.4")
+    cap = capture(lambda: les.render(width=64, height=48))
+    ev = next(e.id for e in cap.events if e.call.startswith("draw"))       # the shadow-cube pass
+    tr = trace_primitive(cap, ev, 5)
+    appends = [s for s in tr.steps if s.kind == "append"]
+    assert len(appends) == 18 and sum(s.kind == "restart" for s in tr.steps) == 6
+    assert [int(s.value["m_RTIndex"][0]) for s in appends] == [f for f in range(6) for _ in range(3)]
+    mt = mesh_table(cap, ev)
+    mine = mt.gs.columns["primitive"] == 5
+    assert np.array_equal(_bits(tr.outputs["position"]), _bits(mt.gs.columns["out.SV_POSITION"][mine]))
+    assert list(mt.gs.columns["out.SV_RenderTargetArrayIndex"][mine]) == [f for f in range(6) for _ in range(3)]
