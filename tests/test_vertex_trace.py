@@ -358,3 +358,23 @@ def test_cube_shadow_gs_appends_inside_its_loops():
     mine = mt.gs.columns["primitive"] == 5
     assert np.array_equal(_bits(tr.outputs["position"]), _bits(mt.gs.columns["out.SV_POSITION"][mine]))
     assert list(mt.gs.columns["out.SV_RenderTargetArrayIndex"][mine]) == [f for f in range(6) for _ in range(3)]
+
+
+def test_load_footprints_name_the_texel_or_out_of_bounds():
+    """22.4.6 ld: one texel at (x, y, mip); outside the resource: no texel, 0; ld2dms: z is the
+    sample index."""
+    d2 = TextureData.from_array(np.random.default_rng(1).random((8, 8, 4), dtype=np.float32), mips=3)
+    ps = hlslpy.compile("""Texture2D t;
+        float4 main(float4 p : SV_Position) : SV_Target {
+            return t.Load(int3(3, 2, 1)) + t[uint2(1, 1)] + t.Load(int3(99, 0, 0)); }""", profile="ps_5_0")
+    tr = trace_run(ps, {"p": np.zeros((4, 4), np.float32)}, quads=True, resources={"t": TextureView(d2)})
+    reads = [f.lanes[0] for s in tr.steps for f in s.fetches]
+    assert [(t.mip, t.x, t.y) for r in reads for t in r.texels] == [(1, 3, 2), (0, 1, 1)]
+    assert [r.out_of_bounds for r in reads] == [False, False, True] and reads[2].result == [0, 0, 0, 0]
+    assert reads[0].result == pytest.approx(list(d2.level(0, 1)[2, 3]))
+    ms = TextureData("2dms", [[np.arange(4 * 8 * 8 * 4, dtype=np.float32).reshape(4, 8, 8, 4)]])
+    ps = hlslpy.compile("""Texture2DMS<float4, 4> t;
+        float4 main(float4 p : SV_Position) : SV_Target { return t.Load(int2(3, 2), 2); }""", profile="ps_5_0")
+    tr = trace_run(ps, {"p": np.zeros((4, 4), np.float32)}, quads=True, resources={"t": TextureView(ms)})
+    (t,) = [f.lanes[0] for s in tr.steps for f in s.fetches][0].texels
+    assert (t.x, t.y, t.z) == (3, 2, 2)

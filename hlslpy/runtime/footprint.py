@@ -224,10 +224,15 @@ def _loads(tex: S.TextureData, method: str, loc: np.ndarray, named: dict[str, An
         xyz, mip = loc[:, :base], np.zeros(n, np.int64)
         sl = loc[:, base] if loc.shape[1] > base else np.zeros(n, np.int64)
         off = None
-    elif tex.dimension == "2dms":
-        xyz, mip = loc[:, :base], np.zeros(n, np.int64)
+    elif tex.dimension == "2dms":            # Load(location, sample[, offset]): z is the sample
+        smp = _at(named.get("sample_or_offset"), 0, lanes)
+        xyz = np.concatenate([loc[:, :base], np.asarray(smp if smp is not None else np.zeros(n), np.int64)
+                              .reshape(n, 1)], axis=1)
+        mip = np.zeros(n, np.int64)
         sl = loc[:, base] if loc.shape[1] > base else np.zeros(n, np.int64)
         off = _at(named.get("offset"), 1, lanes)
+        if off is not None:
+            off = np.concatenate([np.asarray(off, np.int64).reshape(n, -1), np.zeros((n, 1), np.int64)], axis=1)
     else:
         xyz, mip = loc[:, :base], loc[:, -1]
         sl = loc[:, base] if loc.shape[1] > base + 1 else np.zeros(n, np.int64)
@@ -239,8 +244,8 @@ def _loads(tex: S.TextureData, method: str, loc: np.ndarray, named: dict[str, An
         m = int(mip[k])
         ok = 0 <= m < tex.mip_count and 0 <= int(sl[k]) < tex.slice_count
         dims = tex._dims[m] if ok else (0, 0, 0)
-        a = [int(v) for v in xyz[k]] + [0] * (3 - base)
-        ok = ok and all(0 <= a[i] < int(dims[i]) for i in range(base))
+        a = ([int(v) for v in xyz[k]] + [0, 0, 0])[:3]
+        ok = ok and all(0 <= a[i] < int(dims[i]) for i in range(xyz.shape[1]))
         f = LaneFetch([int(v) for v in loc[k]], [], lod=None, clamped_lod=None, out_of_bounds=not ok)
         if ok:
             f.mips = [(m, 1.0)]
