@@ -5,10 +5,11 @@
 For each lesson: capture its render (not timed), find the pixels the last draw covers (a
 coverage probe on that draw, not timed), then time ``trace_pixel`` — the draw with the pixel
 probe, scissored to the pixel's quad, and the traced re-run of the quads — at a few of those
-pixels, spread over the draw's footprint.  The first question about a draw also replays the
-frame up to it (printed apart: "first trace"); later ones reuse that state.  Prints the median
-per lesson (and the minimum of its pixels: the machine is shared, so the minimum is the least
-noisy figure) and the worst lesson.  Also times ``trace_vertex`` of the draw's first vertex.
+pixels, spread over the draw's footprint: each pixel's time is the minimum of ``--repeat`` runs
+(the machine is shared; the minimum is the least disturbed figure), and the lesson's figure the
+median over its pixels.  The first question about a draw also replays the frame up to it
+(printed apart: "first trace", one run); later ones reuse that state.  Also times
+``trace_vertex`` of the draw's first vertex.
 """
 
 from __future__ import annotations
@@ -52,11 +53,23 @@ def covered_pixels(cap: Any, event: int, k: int) -> list[tuple[int, int]]:
     return [(int(x), int(y)) for x, y in xy[pick]]
 
 
+def best_ms(fn: Any, repeat: int) -> float:
+    """The minimum of ``repeat`` runs in ms (the machine is shared: the minimum is the figure
+    least disturbed by other work)."""
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best * 1000
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--size", default="800x600")
     ap.add_argument("--pixels", type=int, default=5)
     ap.add_argument("--lesson", action="append", default=None)
+    ap.add_argument("--repeat", type=int, default=3, help="runs per pixel; the minimum counts")
     args = ap.parse_args()
     w, h = tut.parse_size(args.size)
     lessons = [les for les in tut.lessons() if les.has_scene and (not args.lesson or les.id in args.lesson)]
@@ -76,22 +89,17 @@ def main() -> None:
         t = time.perf_counter()
         trace_pixel(cap, ev, *pixels[0])
         cold = (time.perf_counter() - t) * 1000
-        times = []
-        for x, y in pixels:
-            t = time.perf_counter()
-            trace_pixel(cap, ev, x, y)
-            times.append((time.perf_counter() - t) * 1000)
-        t = time.perf_counter()
-        trace_vertex(cap, ev, 0)
-        tv = (time.perf_counter() - t) * 1000
+        times = [best_ms(lambda c=cap, e=ev, x=x, y=y: trace_pixel(c, e, x, y), args.repeat) for x, y in pixels]
+        tv = best_ms(lambda c=cap, e=ev: trace_vertex(c, e, 0), args.repeat)
         med = statistics.median(times)
         rows.append((med, les.id))
         print(f"{les.id:6s} event {ev:4d}  {len(cap.events):4d} events  first trace (replays the frame) "
-              f"{cold:7.1f} ms  then per pixel: median {med:6.1f} ms, min {min(times):6.1f} ms;  "
+              f"{cold:7.1f} ms  then per pixel: median {med:6.1f} ms (pixels {min(times):.1f}-{max(times):.1f});  "
               f"vertex trace {tv:6.1f} ms", flush=True)
     if rows:
         worst = max(rows)
-        print(f"worst lesson: {worst[1]} ({worst[0]:.1f} ms median per pixel trace at {args.size})")
+        print(f"worst lesson: {worst[1]} ({worst[0]:.1f} ms per pixel trace at {args.size}, median over pixels "
+              f"of the minimum of {args.repeat} runs)")
 
 
 if __name__ == "__main__":
