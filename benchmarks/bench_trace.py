@@ -24,6 +24,9 @@ from typing import Any
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # run from a source checkout
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_raster import best_ms  # noqa: E402  (a warm-up run, then the minimum of `repeat`)
 
 from hlslpy import tutorial as tut  # noqa: E402
 from hlslpy.debug.capture import _BEFORE, capture, probe_draw, replay  # noqa: E402
@@ -51,17 +54,6 @@ def covered_pixels(cap: Any, event: int, k: int) -> list[tuple[int, int]]:
     xy = np.unique(np.concatenate(probe.xy), axis=0)
     pick = np.linspace(0, len(xy) - 1, k + 2)[1:-1].round().astype(int)    # spread, no edges
     return [(int(x), int(y)) for x, y in xy[pick]]
-
-
-def best_ms(fn: Any, repeat: int) -> float:
-    """The minimum of ``repeat`` runs in ms (the machine is shared: the minimum is the figure
-    least disturbed by other work)."""
-    best = float("inf")
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
-    return best * 1000
 
 
 def main() -> None:
