@@ -281,6 +281,10 @@ def _trace(args: argparse.Namespace) -> int:
     err = _console(stderr=True)
     if args.vertex is not None or args.primitive is not None:
         return _trace_vertex(args, out, err)
+    if args.instance:
+        err.print("hlslpy trace: error: --instance goes with --vertex or --primitive (a pixel's "
+                  "fragments of every instance are traced)", markup=False)
+        return 2
     try:
         x, y = (int(v) for v in args.pixel.split(","))
     except ValueError:

@@ -285,6 +285,8 @@ def test_cli_trace_errors(capsys):
     assert "vertex 3 is out of range: the draw has 3 vertices" in capsys.readouterr().err
     assert main(["trace", "2.6", "--vertex", "0", "--event", "2", "--size", "64x48"]) == 1
     assert "not a draw" in capsys.readouterr().err
+    assert main(["trace", "2.6", "--pixel", "3,3", "--instance", "1", "--size", "64x48"]) == 2
+    assert "--instance goes with --vertex or --primitive" in capsys.readouterr().err
 
 
 def test_cli_mesh_table(capsys):
