@@ -414,6 +414,129 @@ def _execute(ev: Event, dev: Any, ctx: Any, dec: _Decoder, objects: dict[int, An
         objects[ev.result] = result
 
 
+def probe_draw(capture: Capture, event_id: int, probe: Any, purpose: str, *,
+               scissor: tuple[int, int, int, int] | None = None, history: Any = None) -> Replay:
+    """Run draw ``event_id`` with ``probe`` installed as ``PipelineState.probe`` (the debugger's
+    hook into one draw) on the state just before it; ``purpose`` words the error when the event
+    is not a draw ("pixel traces").
+
+    The replayed state before the draw is kept (one capture at a time) and the draw's outputs —
+    render targets, depth/stencil, UAVs and their hidden counters — are put back afterwards, so
+    a second question about the same draw costs one draw, not a replay of the frame.
+    ``scissor`` (left, top, right, bottom) restricts rasterization for this run only (ANDed
+    with the draw's own scissor rectangles, §15.7): a pixel probe needs the quads at its pixel
+    only, and a quad's inputs, coverage and derivatives do not depend on the other pixels.
+    ``history`` (a pixel-history recorder) is installed as ``PipelineState.history`` too."""
+    if not 0 <= event_id < len(capture.events):
+        raise CaptureError(f"event {event_id} does not exist (the capture has {len(capture.events)} events)")
+    ev = capture.events[event_id]
+    if not ev.call.startswith("draw"):
+        raise CaptureError(f"event {event_id} is {ev.name}, not a draw; {purpose} need a Draw* event")
+    r, saved = _replay_before(capture, event_id)
+    state = r.context.state
+    _prime_depth(r.context, _BEFORE["depth"])
+    kept = (state.rasterizer, list(state.scissor_rects))
+    if scissor is not None:
+        _restrict(state, scissor)
+    state.probe = probe
+    state.history = history
+    try:
+        dec = _Decoder(capture, r.objects)
+        getattr(r.context, ev.call)(*[dec(a) for a in ev.args], **{k: dec(v) for k, v in ev.kwargs.items()})
+    finally:
+        state.probe = None
+        state.history = None
+        state.rasterizer, state.scissor_rects = kept[0], kept[1]
+        _restore_outputs(saved)
+        r.context._depth_cache.clear()
+    return r
+
+
+_BEFORE: dict[str, Any] = {}     # the last state kept: capture, events, event, replay, outputs
+
+
+def _replay_before(capture: Capture, event_id: int) -> tuple[Replay, list[Any]]:
+    """The replayed state just before ``event_id`` and copies of what its draw may write."""
+    b = _BEFORE
+    if b.get("capture") is capture and b.get("events") == len(capture.events) and b.get("event") == event_id:
+        return b["replay"], b["outputs"]
+    r = replay(capture, until=event_id - 1)
+    _BEFORE.clear()
+    _BEFORE.update(capture=capture, events=len(capture.events), event=event_id, replay=r,
+                   outputs=_save_outputs(r.context.state), depth=_decoded_depth(r.context.state))
+    return r, _BEFORE["outputs"]
+
+
+def _decoded_depth(state: Any) -> list[tuple[Any, Any, Any]]:
+    """The bound depth/stencil view's slices as the output merger decodes them, kept so each
+    probe run starts from a copy instead of decoding the bytes again."""
+    from ..pipeline.draw import _ds_key, depth_target
+
+    dsv = state.depth_stencil_view
+    if dsv is None:
+        return []
+    tex = dsv.resource
+    out = []
+    for s in range(dsv.array_size):
+        idx = tex.subresource_index(dsv.mip_slice, dsv.first_array_slice + s)
+        out.append(((id(tex), idx), _ds_key(dsv), depth_target(dsv, None, s)))
+    return out
+
+
+def _prime_depth(context: Any, decoded: list[tuple[Any, Any, Any]]) -> None:
+    from ..pipeline.output_merger import DepthStencilTarget
+
+    for key, version, t in decoded:
+        copy = DepthStencilTarget(t.depth.copy(), None if t.stencil is None else t.stencil.copy(), t.format)
+        context._depth_cache[key] = (version, copy)
+
+
+def _save_outputs(state: Any) -> list[tuple[Any, list[np.ndarray], list[tuple[Any, int]], int]]:
+    """Copies of what a draw may write: the bound RTVs', DSV's and UAVs' resources."""
+    views = [v for v in list(state.render_targets) + [state.depth_stencil_view] + list(state.om_uavs)
+             if v is not None]
+    out = []
+    seen: set[int] = set()
+    for v in views:
+        res = v.resource
+        if id(res) in seen:
+            continue
+        seen.add(id(res))
+        arrays = list(res.subresources) if hasattr(res, "storage") else [res.data]
+        counters = [(u, u.counter) for u in state.om_uavs if u is not None and u.resource is res]
+        out.append((res, [a.copy() for a in arrays], counters, res.version))
+    return out
+
+
+def _restore_outputs(saved: list[tuple[Any, list[np.ndarray], list[tuple[Any, int]], int]]) -> None:
+    for res, arrays, counters, version in saved:
+        if hasattr(res, "storage"):
+            # a texture: its own arrays, without first applying the draw's deferred depth write
+            live = [res.storage(i) for i in range(len(arrays))]
+            res.subresources = live                  # drops the deferred writes, same arrays
+        else:
+            live = [res.data]
+        for dst, src in zip(live, arrays, strict=True):
+            dst[...] = src
+        for u, c in counters:
+            u.counter = c
+        res.version = version      # the bytes are those of that version again (caches stay valid)
+
+
+def _restrict(state: Any, rect: tuple[int, int, int, int]) -> None:
+    from ..pipeline.states import RasterizerDesc
+
+    rs = state.rasterizer or RasterizerDesc()
+    x0, y0, x1, y1 = rect
+    if rs.scissor_enable:       # a viewport without a rectangle stays empty, as in the draw
+        rects = [(max(a, x0), max(b, y0), max(max(a, x0), min(c, x1)), max(max(b, y0), min(d, y1)))
+                 for a, b, c, d in state.scissor_rects]
+    else:
+        rects = [rect] * 16
+    state.rasterizer = dataclasses.replace(rs, scissor_enable=True)
+    state.scissor_rects = rects
+
+
 def _write_back(res: Any, sub: int, raw: np.ndarray) -> None:
     """Put the bytes a Map/Unmap pair wrote back into the replayed resource."""
     data = np.asarray(res.subresource_bytes(sub)[0]).view(np.uint8).reshape(-1)

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .capture import Capture, CaptureError, replay
+from .capture import Capture, probe_draw
 from .history import FragmentOutcome, _DrawRecorder
 from .trace import ShaderTrace, trace_run
 
@@ -81,23 +81,10 @@ class PixelTrace:
 
 def trace_pixel(capture: Capture, event_id: int, x: int, y: int) -> PixelTrace:
     """Trace the pixel shader of draw ``event_id`` at pixel (x, y) (see the module docstring)."""
-    if not 0 <= event_id < len(capture.events):
-        raise CaptureError(f"event {event_id} does not exist (the capture has {len(capture.events)} events)")
-    ev = capture.events[event_id]
-    if not ev.call.startswith("draw"):
-        raise CaptureError(f"event {event_id} is {ev.name}, not a draw; pixel traces need a Draw* event")
-    r = replay(capture, until=event_id - 1)
     probe = PixelProbe(int(x), int(y))
-    recorder = _DrawRecorder(int(x), int(y), ev)
-    r.context.state.probe = probe
-    r.context.state.history = recorder
-    try:
-        from .capture import _Decoder
-        dec = _Decoder(capture, r.objects)
-        getattr(r.context, ev.call)(*[dec(a) for a in ev.args], **{k: dec(v) for k, v in ev.kwargs.items()})
-    finally:
-        r.context.state.probe = None
-        r.context.state.history = None
+    recorder = _DrawRecorder(int(x), int(y), capture.events[event_id] if 0 <= event_id < len(capture.events) else None)
+    qx, qy = int(x) & ~1, int(y) & ~1                 # the 2x2 quad of the pixel (16.2)
+    probe_draw(capture, event_id, probe, "pixel traces", scissor=(qx, qy, qx + 2, qy + 2), history=recorder)
     # both saw the quads at the pixel in rasterization order; the recorder also without a PS
     if probe.fragments:
         for f, ln in zip(probe.fragments, recorder.lanes, strict=True):
