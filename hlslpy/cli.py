@@ -69,7 +69,12 @@ def build_parser() -> argparse.ArgumentParser:
     g = tr.add_mutually_exclusive_group()
     g.add_argument("--frame", type=int, default=None, help="animated lessons: frame number at 60 frames/s")
     g.add_argument("--time", type=float, default=None, help="animated lessons: time in seconds")
-    tr.add_argument("--frames", type=int, default=1, help="animated lessons: write this many frames (PNG sequence)")
+    tr.add_argument("--frames", type=int, default=None,
+                    help="animated lessons: write this many frames (a PNG sequence; with --gif 40 by default)")
+    tr.add_argument("--gif", action="store_true",
+                    help="animated lessons: write the frames as one animated GIF per picture instead of PNG files")
+    tr.add_argument("--fps", type=float, default=None,
+                    help="frames per second of the sequence (default 60; with --gif 20, 50 ms a frame)")
     tp = sub.add_parser("trace", help="trace the pixel shader of a captured draw at one pixel")
     tp.add_argument("source", help="a capture (.hlslcap), a Python scene script or a lesson id (3.3) to capture first")
     tp.add_argument("--event", type=int, default=None, help="the draw's event id (default: the last draw)")
@@ -230,21 +235,39 @@ def _tutorial(args: argparse.Namespace) -> int:
             w, h = tut.parse_size(args.size)
             todo = tut.lessons() if args.lesson == "all" else [tut.lesson(args.lesson)]
             todo = [les for les in todo if les.has_scene] if args.lesson == "all" else todo
+            if args.gif:
+                todo = [les for les in todo if les.animated] if args.lesson == "all" else todo
+                still = [les.id for les in todo if not les.animated]
+                if still:
+                    raise tut.TutorialError(f"--gif: lesson {still[0]} is not animated (its picture does not "
+                                            "change over time); the animated lessons are: "
+                                            + ", ".join(les.id for les in tut.lessons() if les.animated))
+            frames = args.frames if args.frames is not None else (40 if args.gif else 1)
+            fps = args.fps if args.fps is not None else (20.0 if args.gif else 60.0)
+            if frames < 1 or not fps > 0:
+                raise tut.TutorialError(f"--frames {frames} / --fps {fps:g}: both must be positive")
             t0 = args.time if args.time is not None else (args.frame or 0) / 60.0
             written: list[Path] = []
             with Progress(console=err, transient=True) as bar:
-                task = bar.add_task("rendering", total=len(todo) * max(1, args.frames))
+                task = bar.add_task("rendering", total=len(todo) * frames)
                 for les in todo:
                     for line in les.book_mistakes():
                         err.print(line, markup=False)
-                    for k in range(max(1, args.frames)):
-                        t = t0 + k / 60.0
-                        for name, img in les.render(width=w, height=h, time=t).items():
-                            suffix = f"_{k:04d}" if args.frames > 1 else ""
+                    sequences: dict[str, list] = {}
+                    for k in range(frames):
+                        for name, img in les.render(width=w, height=h, time=t0 + k / fps).items():
+                            if args.gif:
+                                sequences.setdefault(name, []).append(img)
+                                continue
+                            suffix = f"_{k:04d}" if frames > 1 else ""
                             path = Path(args.out) / les.id / f"{name}{suffix}.png"
                             tut.save_png(img, path)
                             written.append(path)
                         bar.advance(task)
+                    for name, imgs in sequences.items():
+                        path = Path(args.out) / les.id / f"{name}.gif"
+                        tut.save_gif(imgs, path, fps)
+                        written.append(path)
             for p in written:
                 print(p)
             return 0

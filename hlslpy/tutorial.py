@@ -23,7 +23,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent / "tutorials"
 LISTINGS = ROOT / "book" / "listings"
 
-#: the size golden images are rendered at (small, so the suite stays fast)
+#: the size golden images are rendered at (small, so the suite stays fast); a lesson whose
+#: picture has details thinner than a pixel there names a larger ``golden_size`` in lessons.json
 GOLDEN_SIZE = (160, 120)
 
 
@@ -44,6 +45,7 @@ class Lesson:
     figures: list[str] = field(default_factory=list)
     animated: bool = False
     visible: str = ""
+    golden_size: tuple[int, int] = GOLDEN_SIZE
 
     def listing(self, name: str) -> Path:
         """A book listing by catalog id or file name (tutorials/book/listings, unchanged)."""
@@ -141,7 +143,7 @@ def lessons() -> list[Lesson]:
     for d in data:
         out.append(Lesson(d["id"], int(d["chapter"]), d["title"], ROOT.parent / d["folder"], list(d["listings"]),
                           list(d.get("fixed", [])), list(d.get("figures", [])), bool(d.get("animated", False)),
-                          d.get("visible", "")))
+                          d.get("visible", ""), tuple(d.get("golden_size", GOLDEN_SIZE))))
     return out
 
 
@@ -175,6 +177,26 @@ def save_png(img: np.ndarray, path: Path) -> None:
 
     path.parent.mkdir(parents=True, exist_ok=True)
     Image.fromarray(img, "RGBA").save(path)
+
+
+def save_gif(frames: list[np.ndarray], path: Path, fps: float) -> None:
+    """An animated GIF of RGBA8 frames, looping forever.  One palette for the whole sequence
+    (median cut over all frames, Floyd-Steinberg dithering), so the bytes depend only on the
+    pixels and the colours do not flicker from frame to frame; GIF delays are in 10 ms units."""
+    from PIL import Image
+
+    if not frames:
+        raise TutorialError(f"{path}: no frames to write")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    rgb = [Image.fromarray(np.ascontiguousarray(f[..., :3]), "RGB") for f in frames]
+    strip = Image.new("RGB", (rgb[0].width, rgb[0].height * len(rgb)))
+    for k, im in enumerate(rgb):
+        strip.paste(im, (0, k * im.height))
+    palette = strip.quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    paletted = [im.quantize(palette=palette, dither=Image.Dither.FLOYDSTEINBERG) for im in rgb]
+    delay = max(2, round(100.0 / fps)) * 10
+    paletted[0].save(path, save_all=True, append_images=paletted[1:], duration=delay, loop=0,
+                     optimize=False, disposal=1)
 
 
 def rgba8(view_or_texture: Any) -> np.ndarray:

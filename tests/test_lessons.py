@@ -19,7 +19,7 @@ LESSONS = [les for les in tut.lessons() if les.has_scene]
 
 @pytest.mark.parametrize("les", LESSONS, ids=[les.id for les in LESSONS])
 def test_lesson_matches_its_golden_image(les, request):
-    w, h = tut.GOLDEN_SIZE
+    w, h = les.golden_size
     images = les.render(width=w, height=h, time=1.0 if les.animated else 0.0)
     assert images, f"lesson {les.id} rendered nothing"
     for name, img in images.items():
@@ -65,3 +65,33 @@ def test_lessons_show_the_books_mistakes_before_using_a_corrected_copy():
     frag = tut.lesson("3.4").book_mistakes()
     assert any("GGX_Distribution" in line for line in frag)
     assert tut.lesson("2.6").book_mistakes() == []
+
+
+def test_tutorial_run_gif_writes_a_deterministic_animation(tmp_path, capsys):
+    from hlslpy.cli import main
+    args = ["tutorial", "run", "2.8", "--gif", "--frames", "4", "--size", "64x48"]
+    assert main(args + ["--out", str(tmp_path / "a")]) == 0
+    path = capsys.readouterr().out.strip().splitlines()[-1]
+    assert path.endswith("2.8/triangle.gif")
+    assert main(args + ["--out", str(tmp_path / "b")]) == 0
+    assert (tmp_path / "a/2.8/triangle.gif").read_bytes() == (tmp_path / "b/2.8/triangle.gif").read_bytes()
+    gif = Image.open(path)
+    assert gif.n_frames == 4 and gif.info["duration"] == 50 and gif.info["loop"] == 0
+    frames = []
+    for k in range(4):
+        gif.seek(k)
+        frames.append(np.asarray(gif.convert("RGB"), np.int16))
+    # the colours change over time (2.8's time constant), the frames are the lesson's renders
+    assert np.abs(frames[0] - frames[3]).max() > 8
+    first = tut.lesson("2.8").render(width=64, height=48, time=0.0)["triangle"][..., :3]
+    assert np.abs(frames[0] - first).mean() < 8
+    assert main(["tutorial", "run", "3.3", "--gif", "--out", str(tmp_path)]) == 1
+    assert "3.3 is not animated" in capsys.readouterr().err
+
+
+def test_thick_lines_show_every_edge_at_golden_size():
+    les = tut.lesson("2.7")
+    img = les.render(width=les.golden_size[0], height=les.golden_size[1])["thick_lines"][..., :3]
+    lit = img.max(axis=-1) > 0
+    rows = lit.sum(axis=1)
+    assert rows.max() > les.golden_size[0] // 2, "the base edge (a horizontal 0.01-wide line) is missing"
