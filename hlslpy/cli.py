@@ -230,6 +230,12 @@ def _tutorial(args: argparse.Namespace) -> int:
                 path = les.listing(name)
                 out.rule(str(path))
                 out.print(Syntax(path.read_text(encoding="utf-8"), "hlsl", line_numbers=True))
+            for name in les.variant_names():
+                v = les.variant(name)
+                out.rule(f"{v.path} (the lesson's edit of {v.base.name})")
+                if v.why:
+                    out.print(v.why, markup=False)
+                out.print(Syntax(v.text, "hlsl", line_numbers=True))
             return 0
         if action == "run":
             w, h = tut.parse_size(args.size)

@@ -99,6 +99,40 @@ class Lesson:
         return out
 
     @property
+    def variants_path(self) -> Path:
+        return self.folder / "variants.json"
+
+    def variant_names(self) -> list[str]:
+        """The lesson's variants of book listings (``variants.json``), in the file's order."""
+        if not self.variants_path.is_file():
+            return []
+        return list(_read_variants(self.variants_path))
+
+    def variant(self, name: str) -> Variant:
+        """A book listing with the lesson's recorded edits applied (see :func:`apply_edits`):
+        the listing's text stays in one place, the lesson keeps only what it changes."""
+        specs = _read_variants(self.variants_path) if self.variants_path.is_file() else {}
+        if name not in specs:
+            raise TutorialError(f"lesson {self.id}: no variant {name!r} in {self.variants_path}"
+                                + (f"; it has {', '.join(specs)}" if specs else ""))
+        spec = specs[name]
+        base = spec.get("base", "")
+        base_path = self.fixed_listing(base) if base.endswith(".fixed.hlsl") else self.listing(base)
+        where = f"{self.variants_path.relative_to(ROOT.parent)}: variant {name!r}"
+        text = apply_edits(base_path.read_text(encoding="utf-8"), spec.get("edits", []), where=where,
+                           base=base_path.relative_to(ROOT.parent), listing=self.listing)
+        return Variant(name, (self.folder / name).relative_to(ROOT.parent), base_path, text,
+                       " ".join(spec.get("why", [])) if isinstance(spec.get("why"), list) else spec.get("why", ""))
+
+    def compile_variant(self, name: str, **options: Any) -> Any:
+        """Compile a variant under its own name (diagnostics and traces show the edited text's
+        lines as ``<lesson folder>/<name>``)."""
+        from .shader import compile as compile_shader
+
+        v = self.variant(name)
+        return compile_shader(v.text, filename=str(v.path), **options)
+
+    @property
     def text_path(self) -> Path:
         return self.folder / "lesson.md"
 
@@ -121,6 +155,80 @@ class Lesson:
                 raise TutorialError(f"lesson {self.id}: image {name!r} is not RGBA8 (H, W, 4): {a.dtype} {a.shape}")
             out[name] = a
         return out
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A book listing as a lesson runs it: ``text`` is ``base`` with the recorded edits applied;
+    ``path`` is the name it compiles under (relative to the repository)."""
+
+    name: str
+    path: Path
+    base: Path
+    text: str
+    why: str
+
+
+def _read_variants(path: Path) -> dict[str, dict[str, Any]]:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as e:
+        raise TutorialError(f"{path}({e.lineno},{e.colno}): {e.msg}") from None
+    if not isinstance(data, dict):
+        raise TutorialError(f"{path}: expected an object {{variant name: {{base, why, edits}}}}")
+    return data
+
+
+_EDIT_KINDS = ("replace", "insert_before", "insert_after", "delete")
+
+
+def apply_edits(text: str, edits: list[dict[str, Any]], *, where: str, base: Path | str,
+                listing: Callable[[str], Path] | None = None) -> str:
+    """Apply a lesson's edits to a listing, in order.  Each edit names an ``at`` anchor: text
+    that must stand on exactly one line of the listing as edited so far (so an edit cannot
+    silently land somewhere else when the text around it changes), and one action:
+
+    * ``"replace": "new"`` - the anchor's text on its line becomes ``new`` (the line count is kept
+      unless ``new`` has line breaks);
+    * ``"insert_before"`` / ``"insert_after"``: a list of lines, or ``{"listing": ID, "lines":
+      [first, last]}`` - those lines of another book listing, verbatim;
+    * ``"delete": true`` - the anchor's line goes.
+
+    Errors name the variant, the edit's number and what the listing holds instead."""
+    lines = text.split("\n")
+    for k, edit in enumerate(edits, 1):
+        here = f"{where}: edit {k}"
+        anchor = edit.get("at")
+        kinds = [kind for kind in _EDIT_KINDS if kind in edit]
+        if not isinstance(anchor, str) or not anchor or len(kinds) != 1:
+            raise TutorialError(f"{here}: expected {{\"at\": ANCHOR, and one of {', '.join(_EDIT_KINDS)}}}")
+        hits = [i for i, line in enumerate(lines) if anchor in line]
+        if len(hits) != 1:
+            found = "is not" if not hits else f"stands on lines {', '.join(str(i + 1) for i in hits)} of"
+            raise TutorialError(f"{here}: the anchor {anchor!r} {found} {base} (as edited so far); an anchor "
+                                "must name exactly one line - quote more of it")
+        i, kind, value = hits[0], kinds[0], edit[kinds[0]]
+        if kind == "replace":
+            lines[i:i + 1] = lines[i].replace(anchor, str(value)).split("\n")
+        elif kind == "delete":
+            del lines[i]
+        else:
+            new = _edit_lines(value, here, listing)
+            lines[i + (kind == "insert_after"):i + (kind == "insert_after")] = new
+    return "\n".join(lines)
+
+
+def _edit_lines(value: Any, where: str, listing: Callable[[str], Path] | None) -> list[str]:
+    if isinstance(value, list) and all(isinstance(v, str) for v in value):
+        return list(value)
+    if isinstance(value, dict) and listing is not None and "listing" in value:
+        src = listing(str(value["listing"])).read_text(encoding="utf-8").split("\n")
+        first, last = (int(n) for n in value.get("lines", (1, len(src))))
+        if not 1 <= first <= last <= len(src):
+            raise TutorialError(f"{where}: lines {first}-{last} of {value['listing']}: it has {len(src)} lines")
+        return src[first - 1:last]
+    raise TutorialError(f"{where}: the lines to insert must be a list of strings or "
+                        "{\"listing\": ID, \"lines\": [FIRST, LAST]}")
 
 
 def _scene_function(lesson: Lesson) -> Callable[..., dict[str, Any]]:

@@ -95,3 +95,35 @@ def test_thick_lines_show_every_edge_at_golden_size():
     lit = img.max(axis=-1) > 0
     rows = lit.sum(axis=1)
     assert rows.max() > les.golden_size[0] // 2, "the base edge (a horizontal 0.01-wide line) is missing"
+
+
+def test_every_variant_applies_to_its_listing_and_compiles():
+    for les in tut.lessons():
+        for name in les.variant_names():
+            v = les.variant(name)
+            assert "[lesson]" in v.text and v.text != v.base.read_text(encoding="utf-8"), (les.id, name)
+            assert les.compile_variant(name, profile="ps_5_0").origin["name"] == str(v.path)
+
+
+def test_variant_edits_keep_the_listings_line_numbers_and_fail_on_a_bad_anchor():
+    v = tut.lesson("3.3").variant("app2_ps_phong.lesson.hlsl")
+    book = v.base.read_text(encoding="utf-8").split("\n")
+    lines = v.text.split("\n")
+    assert len(lines) == len(book) and lines[24].startswith("    float3 R = reflect(-L, N);")   # line 25
+    with pytest.raises(tut.TutorialError, match=r"edit 1: the anchor 'no such line' is not"):
+        tut.apply_edits("a\nb", [{"at": "no such line", "delete": True}], where="x", base="b.hlsl")
+    with pytest.raises(tut.TutorialError, match=r"stands on lines 1, 2"):
+        tut.apply_edits("ab\nab", [{"at": "ab", "replace": "c"}], where="x", base="b.hlsl")
+    text = tut.apply_edits("a\nb", [{"at": "b", "insert_before": {"listing": "ch2_06_ps_color", "lines": [1, 1]}}],
+                           where="x", base="b.hlsl", listing=tut.lesson("2.6").listing)
+    assert text.split("\n")[1].startswith("// Source:")
+
+
+def test_phong_as_printed_has_no_highlight_on_the_lit_side():
+    img = tut.lesson("3.3").render(width=160, height=120)
+    lit_side = (slice(30, 56), slice(50, 76))                # up-left on the sphere: the highlight
+    rim = (slice(80, 100), slice(100, 120))                  # the lower-right rim, away from the light
+    assert img["blinn_phong"][lit_side][..., 1].max() > 180 and img["phong"][lit_side][..., 1].max() > 180
+    assert img["phong_as_printed"][lit_side][..., 1].max() < 120     # no highlight: only the diffuse purple
+    assert img["phong_as_printed"][rim][..., 1].max() > 130          # the grey crescent
+    assert img["blinn_phong"][rim][..., 1].max() < 60

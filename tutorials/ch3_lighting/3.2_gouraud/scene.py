@@ -37,7 +37,10 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
                                                   bind_flags="D3D11_BIND_DEPTH_STENCIL"))
     depth_stencil = device.create_depth_stencil_view(depth)
     context.om_set_render_targets([target], depth_stencil)
-    context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
+    # the viewport: the window's centred square, because the projection's AspectRatio is 1.0f
+    # as the book prints it (a 4:3 viewport would stretch the sphere by 4/3 horizontally)
+    size = min(width, height)
+    context.rs_set_viewports([Viewport((width - size) // 2, (height - size) // 2, size, size, 0.0, 1.0)])
 
     # 3.1: struct VERTEX { XMFLOAT3 pos; XMFLOAT3 normal; XMFLOAT4 color; XMFLOAT2 tex; } (48 bytes)
     # for the sphere of Figs. 1.1/1.4: 1600 triangles, 861 vertices, the author's CreateSphere
@@ -93,12 +96,11 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     context.om_set_depth_stencil_state(device.create_depth_stencil_state(DepthStencilDesc(depth_enable=True)), 0)
 
     # 2.10: the camera of the author's examples at (0, 0, 3) looking along -z, up +y;
-    # view_project = view * project.  AspectRatio is the window's width/height (the author
-    # passes 1.0f, which on a 4:3 window would draw the sphere as an ellipse)
+    # view_project = view * project; FovLH(XM_PIDIV4, 1.0f, 0.1f, 100.0f) as in the book
     pos, at, up = xm.XMFLOAT3(0.0, 0.0, 3.0), xm.XMFLOAT3(0.0, 0.0, -1.0), xm.XMFLOAT3(0.0, 1.0, 0.0)
     view = xm.XMMatrixLookAtLH(xm.XMLoadFloat3(pos), xm.XMVectorAdd(xm.XMLoadFloat3(at), xm.XMLoadFloat3(pos)),
                                xm.XMLoadFloat3(up))
-    project = xm.XMMatrixPerspectiveFovLH(xm.XM_PIDIV4, width / height, 0.1, 100.0)
+    project = xm.XMMatrixPerspectiveFovLH(xm.XM_PIDIV4, 1.0, 0.1, 100.0)
     constants = np.zeros((), CBUFFER0)
     constants["time0"] = (time * 60.0, 0.0, 0.0, 0.0)
     constants["vpmatrix"] = xm.XMStoreFloat4x4(xm.XMMatrixMultiply(view, project))

@@ -1,15 +1,15 @@
 """Section 3.3 with Appendix 2: Phong and Blinn-Phong shading of the sphere, Example8, Fig. 3.5.
 
 Each block below is one piece of the book's C++ set-up, in the book's order, translated to
-hlslpy's Device/DeviceContext (the C++ method names in snake_case, same arguments).  Two
+hlslpy's Device/DeviceContext (the C++ method names in snake_case, same arguments).  Three
 pictures with the vertex shader of Appendix 2: ``blinn_phong`` with its pixel shader as printed
-(Fig. 3.5, b) and ``phong`` with the commented-out Phong lines enabled (Fig. 3.5, a;
-``app2_ps_phong.lesson.hlsl`` next to this file says what it changes).
+(Fig. 3.5, b), ``phong`` with the commented-out Phong lines enabled and L negated for Appendix
+2's direction of L (Fig. 3.5, a), and ``phong_as_printed`` with the Phong lines enabled exactly
+as printed (the edits are in ``variants.json`` next to this file).  Blinn-Phong is drawn last,
+so a trace of the last draw shows the book's shader as printed.
 """
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 
@@ -21,8 +21,6 @@ from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
 from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture2DDesc
 from hlslpy.pipeline.states import DepthStencilDesc, RasterizerDesc
 from hlslpy.tutorial import rgba8
-
-HERE = Path(__file__).resolve().parent
 
 # 3.1: the constant buffer CBUFFER0 as the C++ fills it - time0, the two matrices, struct LIGHT
 # {color, position, direction, parametrs} and the camera position: 14 XMFLOAT4, 224 bytes
@@ -41,7 +39,10 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
                                                   bind_flags="D3D11_BIND_DEPTH_STENCIL"))
     depth_stencil = device.create_depth_stencil_view(depth)
     context.om_set_render_targets([target], depth_stencil)
-    context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
+    # the viewport: the window's centred square, because the projection's AspectRatio is 1.0f
+    # as the book prints it (a 4:3 viewport would stretch the sphere by 4/3 horizontally)
+    size = min(width, height)
+    context.rs_set_viewports([Viewport((width - size) // 2, (height - size) // 2, size, size, 0.0, 1.0)])
 
     # 3.1: struct VERTEX { XMFLOAT3 pos; XMFLOAT3 normal; XMFLOAT4 color; XMFLOAT2 tex; } (48 bytes)
     # for the sphere of Figs. 1.1/1.4: 1600 triangles, 861 vertices, the author's CreateSphere
@@ -69,7 +70,9 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     ], vs)
     # App. 2: the pixel shader as printed (Blinn-Phong) and with the Phong lines enabled
     ps_blinn_phong = device.create_pixel_shader(hlslpy.compile(lesson.listing("app2_ps_phong"), profile="ps_5_0"))
-    ps_phong = device.create_pixel_shader(hlslpy.compile(HERE / "app2_ps_phong.lesson.hlsl", profile="ps_5_0"))
+    ps_phong = device.create_pixel_shader(lesson.compile_variant("app2_ps_phong.lesson.hlsl", profile="ps_5_0"))
+    ps_phong_as_printed = device.create_pixel_shader(
+        lesson.compile_variant("app2_ps_phong_as_printed.lesson.hlsl", profile="ps_5_0"))
 
     # 3.1: the constant buffer, ByteWidth sizeof(XMFLOAT4)*14, DYNAMIC, CPU write
     cbuffer0 = device.create_buffer(
@@ -84,11 +87,11 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     context.om_set_depth_stencil_state(device.create_depth_stencil_state(DepthStencilDesc(depth_enable=True)), 0)
 
     # 2.10: the camera of the author's examples at (0, 0, 3) looking along -z, up +y;
-    # AspectRatio = the window's width/height (the author passes 1.0f)
+    # FovLH(XM_PIDIV4, 1.0f, 0.1f, 100.0f) as in the book
     pos, at, up = xm.XMFLOAT3(0.0, 0.0, 3.0), xm.XMFLOAT3(0.0, 0.0, -1.0), xm.XMFLOAT3(0.0, 1.0, 0.0)
     view = xm.XMMatrixLookAtLH(xm.XMLoadFloat3(pos), xm.XMVectorAdd(xm.XMLoadFloat3(at), xm.XMLoadFloat3(pos)),
                                xm.XMLoadFloat3(up))
-    project = xm.XMMatrixPerspectiveFovLH(xm.XM_PIDIV4, width / height, 0.1, 100.0)
+    project = xm.XMMatrixPerspectiveFovLH(xm.XM_PIDIV4, 1.0, 0.1, 100.0)
     constants = np.zeros((), CBUFFER0)
     constants["time0"] = (time * 60.0, 0.0, 0.0, 0.0)
     constants["vpmatrix"] = xm.XMStoreFloat4x4(xm.XMMatrixMultiply(view, project))
@@ -110,8 +113,8 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     context.ia_set_input_layout(layout)
     context.vs_set_shader(vs)
     context.vs_set_constant_buffers(0, 1, [cbuffer0])
-    pictures = {}
-    for name, ps in (("blinn_phong", ps_blinn_phong), ("phong", ps_phong)):
+    pictures = {"blinn_phong": None, "phong": None, "phong_as_printed": None}     # in the book's order
+    for name, ps in (("phong_as_printed", ps_phong_as_printed), ("phong", ps_phong), ("blinn_phong", ps_blinn_phong)):
         context.clear_render_target_view(target, (0.0, 0.0, 0.0, 1.0))
         context.clear_depth_stencil_view(depth_stencil, "D3D11_CLEAR_DEPTH|D3D11_CLEAR_STENCIL", 1.0, 0)
         context.ps_set_shader(ps)
