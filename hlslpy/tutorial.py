@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -98,6 +99,26 @@ class Lesson:
             out.append(f"-> this lesson uses the corrected copy {fixed}")
         return out
 
+    def helper(self, name: str) -> Any:
+        """A chapter's helper module (``<chapter folder>/<name>.py``: set-up several lessons of the
+        chapter share, e.g. the G-buffer pass of Chapter 4), loaded once per process."""
+        path = self.folder.parent / f"{name}.py"
+        key = f"hlslpy_chapter{self.chapter}_{name}"
+        if key not in _HELPERS:
+            if not path.is_file():
+                raise TutorialError(f"lesson {self.id}: no helper module {path}")
+            spec = importlib.util.spec_from_file_location(key, path)
+            assert spec is not None and spec.loader is not None
+            mod = importlib.util.module_from_spec(spec)
+            sys.modules[key] = mod                     # dataclasses look their module up there
+            try:
+                spec.loader.exec_module(mod)
+            except BaseException:
+                del sys.modules[key]
+                raise
+            _HELPERS[key] = mod
+        return _HELPERS[key]
+
     @property
     def variants_path(self) -> Path:
         return self.folder / "variants.json"
@@ -155,6 +176,9 @@ class Lesson:
                 raise TutorialError(f"lesson {self.id}: image {name!r} is not RGBA8 (H, W, 4): {a.dtype} {a.shape}")
             out[name] = a
         return out
+
+
+_HELPERS: dict[str, Any] = {}
 
 
 @dataclass(frozen=True)

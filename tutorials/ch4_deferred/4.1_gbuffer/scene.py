@@ -1,172 +1,29 @@
 """Section 4.1: the G-buffer, Fig. 4.1.
 
-Each block below is one piece of the C++ set-up, in the book's order, translated to hlslpy's
-Device/DeviceContext (the C++ method names in snake_case, same arguments).  The chapter-4 scene
-(``hlslpy.assets.scene_objects``) is drawn once with Appendix 2's vertex shader and the G-buffer
-pixel shader of Sect. 4.1 (``ch4_01_ps_gbuffer_output.lesson.hlsl``) into three render targets
-at once - diffuse + roughness, normal + material index, specular + metalness - and the depth
-buffer of Appendix 1 that is also a shader resource.  Pictures (Fig. 4.1, a-e): ``albedo``,
-``normals`` (n*0.5 + 0.5 as colour), ``specular``, ``depth`` and ``materials`` (the material
-index read back from the normal target's alpha, index/4 as grey).
+The chapter-4 scene (``hlslpy.assets.scene_objects``) is drawn once with Appendix 2's vertex
+shader and the G-buffer pixel shader of Sect. 4.1 (``ch4_01_ps_gbuffer_output.lesson.hlsl``)
+into three render targets at once - diffuse + roughness, normal + material index, specular +
+metalness - and the depth buffer of Appendix 1 that is also a shader resource; the pass itself is
+``gbuffer.py`` in the chapter folder, shared by the chapter's lessons (the book's C++ calls in
+snake_case).  Pictures (Fig. 4.1, a-f): ``albedo``, ``normals`` (n*0.5 + 0.5 as colour),
+``specular``, ``depth``, ``materials`` (the material index read back from the normal target's
+alpha, index/4 as grey) and ``lit`` - the scene after applying all lights, computed from the
+G-buffer alone by the light volumes of lesson 4.2.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
-import hlslpy
-from hlslpy import assets
-from hlslpy import xmath as xm
-from hlslpy.pipeline.clip import Viewport
-from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import (
-    BufferDesc,
-    DepthStencilViewDesc,
-    ShaderResourceViewDesc,
-    SubresourceData,
-    Texture,
-    Texture2DDesc,
-)
-from hlslpy.pipeline.states import FLT_MAX, DepthStencilDesc, RasterizerDesc, SamplerDesc
 from hlslpy.tutorial import rgba8
-
-HERE = Path(__file__).resolve().parent
-
-# 3.1: CBUFFER0 of Appendix 2's vertex shader: time0, the two matrices, LIGHT and the camera
-CBUFFER0 = np.dtype([("time0", "<f4", 4), ("vpmatrix", "<f4", (4, 4)), ("wmatrix", "<f4", (4, 4)),
-                     ("l_color", "<f4", 4), ("l_pos", "<f4", 4), ("l_dir", "<f4", 4),
-                     ("l_param", "<f4", 4), ("view_pos", "<f4", 4)])
-# 3.6: the material of the pixel shader in b1: specular colour, (roughness, metallic, index/1023)
-MATERIAL = np.dtype([("mat_specular", "<f4", 4), ("mat_params", "<f4", 4)])
 
 
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
-    device, context = hlslpy.create_device()
-
-    # 4.1: the three G-buffer targets - D3D11_TEXTURE2D_DESC with BIND_SHADER_RESOURCE |
-    # BIND_RENDER_TARGET, MipLevels 1, ArraySize 1; the normal target in R16G16B16A16_FLOAT
-    def gbuffer_target(fmt: str):
-        texture = device.create_texture2d(Texture2DDesc(width, height, 1, 1, fmt,
-                                                        bind_flags="D3D11_BIND_SHADER_RESOURCE|D3D11_BIND_RENDER_TARGET"))
-        return texture, device.create_shader_resource_view(texture), device.create_render_target_view(texture)
-
-    diffuse_tex, _diffuse_srv, diffuse_rtv = gbuffer_target("DXGI_FORMAT_R8G8B8A8_UNORM")
-    normal_tex, _normal_srv, normal_rtv = gbuffer_target("DXGI_FORMAT_R16G16B16A16_FLOAT")
-    specular_tex, _specular_srv, specular_rtv = gbuffer_target("DXGI_FORMAT_R8G8B8A8_UNORM")
-
-    # App. 1: the depth buffer readable as a texture - R24G8_TYPELESS, a shader-resource view
-    # R24_UNORM_X8_TYPELESS and a depth-stencil view D24_UNORM_S8_UINT
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R24G8_TYPELESS",
-                                                  bind_flags="D3D11_BIND_SHADER_RESOURCE|D3D11_BIND_DEPTH_STENCIL"))
-    depth_srv = device.create_shader_resource_view(depth, ShaderResourceViewDesc(
-        format="DXGI_FORMAT_R24_UNORM_X8_TYPELESS", view_dimension="D3D11_SRV_DIMENSION_TEXTURE2D",
-        most_detailed_mip=0, mip_levels=1))
-    depth_stencil = device.create_depth_stencil_view(depth, DepthStencilViewDesc(
-        format="DXGI_FORMAT_D24_UNORM_S8_UINT", view_dimension="D3D11_DSV_DIMENSION_TEXTURE2D"))
-    context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
-
-    # App. 2: the vertex shader and its layout (POSITION, NORMAL, COLOR, TEXCOORD); 4.1: the
-    # G-buffer pixel shader
-    vs = device.create_vertex_shader(hlslpy.compile(lesson.listing("app2_vs_phong"), profile="vs_5_0"))
-    elements = [
-        InputElementDesc("POSITION", 0, "DXGI_FORMAT_R32G32B32_FLOAT", 0, 0, "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("NORMAL", 0, "DXGI_FORMAT_R32G32B32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("COLOR", 0, "DXGI_FORMAT_R32G32B32A32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("TEXCOORD", 0, "DXGI_FORMAT_R32G32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-    ]
-    layout = device.create_input_layout(elements, vs)
-    ps = device.create_pixel_shader(hlslpy.compile(HERE / "ch4_01_ps_gbuffer_output.lesson.hlsl", profile="ps_5_0"))
-
-    # 2.9 / 3.6: the textures - the stone of Fig. 3.20 for the floor, a plain texture of the
-    # material's albedo for the other objects - and the linear/wrap sampler in s0
-    def albedo_texture(m: assets.Material):
-        if m.name == "stone floor":
-            return device.create_shader_resource_view(
-                Texture.from_image(assets.stone(256), format="DXGI_FORMAT_R8G8B8A8_UNORM", mips=0))
-        texels = np.tile(np.array((*m.albedo, 1.0), np.float32), (4, 4, 1))
-        return device.create_shader_resource_view(Texture.from_image(texels, format="DXGI_FORMAT_R8G8B8A8_UNORM"))
-
-    textures = [albedo_texture(m) for m in assets.MATERIALS]
-    sampler = device.create_sampler_state(SamplerDesc(
-        filter="D3D11_FILTER_MIN_MAG_MIP_LINEAR", address_u="D3D11_TEXTURE_ADDRESS_WRAP",
-        address_v="D3D11_TEXTURE_ADDRESS_WRAP", address_w="D3D11_TEXTURE_ADDRESS_WRAP", mip_lod_bias=0.0,
-        max_anisotropy=1, comparison_func="D3D11_COMPARISON_ALWAYS", border_color=(0.0, 0.0, 0.0, 0.0),
-        min_lod=0.0, max_lod=FLT_MAX))
-
-    # the objects: one vertex and one index buffer each
-    objects = []
-    for obj in assets.scene_objects():
-        vertices = obj.mesh.interleaved(elements)
-        vbuffer = device.create_buffer(
-            BufferDesc(byte_width=len(vertices), usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_VERTEX_BUFFER"),
-            SubresourceData(vertices))
-        indices = np.asarray(obj.mesh.indices, np.uint32)
-        ibuffer = device.create_buffer(
-            BufferDesc(byte_width=indices.nbytes, usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_INDEX_BUFFER"),
-            SubresourceData(indices))
-        objects.append((vbuffer, len(vertices) // obj.mesh.vertex_count, ibuffer, len(indices), obj))
-
-    # 3.1 / 3.6: the constant buffers, DYNAMIC, CPU write
-    cbuffer0 = device.create_buffer(
-        BufferDesc(byte_width=CBUFFER0.itemsize, usage="D3D11_USAGE_DYNAMIC", bind_flags="D3D11_BIND_CONSTANT_BUFFER",
-                   cpu_access_flags="D3D11_CPU_ACCESS_WRITE", misc_flags=0, structure_byte_stride=0))
-    material_buffer = device.create_buffer(
-        BufferDesc(byte_width=MATERIAL.itemsize, usage="D3D11_USAGE_DYNAMIC", bind_flags="D3D11_BIND_CONSTANT_BUFFER",
-                   cpu_access_flags="D3D11_CPU_ACCESS_WRITE", misc_flags=0, structure_byte_stride=0))
-
-    # 2.4 / 2.10: no culling, the depth test on
-    context.rs_set_state(device.create_rasterizer_state(RasterizerDesc(
-        fill_mode="D3D11_FILL_SOLID", cull_mode="D3D11_CULL_NONE", front_counter_clockwise=False,
-        depth_bias=0, depth_bias_clamp=0.0, slope_scaled_depth_bias=0.0, depth_clip_enable=True,
-        scissor_enable=False, multisample_enable=False, antialiased_line_enable=False)))
-    context.om_set_depth_stencil_state(device.create_depth_stencil_state(DepthStencilDesc(depth_enable=True)), 0)
-
-    # the camera of the chapter-4 scene at (0, 2.5, -6) looking at (0, 0.6, 0)
-    eye = (0.0, 2.5, -6.0)
-    view = xm.XMMatrixLookAtLH(xm.XMVectorSet(*eye, 1.0), xm.XMVectorSet(0.0, 0.6, 0.0, 1.0),
-                               xm.XMVectorSet(0.0, 1.0, 0.0, 0.0))
-    project = xm.XMMatrixPerspectiveFovLH(xm.XM_PIDIV4, width / height, 0.1, 100.0)
-    constants = np.zeros((), CBUFFER0)
-    constants["time0"] = (time * 60.0, 0.0, 0.0, 0.0)
-    constants["vpmatrix"] = xm.XMStoreFloat4x4(xm.XMMatrixMultiply(view, project))
-    constants["view_pos"] = (*eye, 1.0)
-
-    # 4.1: the G-buffer pass - OMSetRenderTargets(3, targets, depth), clear everything, draw
-    context.om_set_render_targets([diffuse_rtv, normal_rtv, specular_rtv], depth_stencil)
-    for rtv in (diffuse_rtv, normal_rtv, specular_rtv):
-        context.clear_render_target_view(rtv, (0.0, 0.0, 0.0, 0.0))
-    context.clear_depth_stencil_view(depth_stencil, "D3D11_CLEAR_DEPTH|D3D11_CLEAR_STENCIL", 1.0, 0)
-    context.ia_set_primitive_topology("D3D11_PRIMITIVE_TOPOLOGY_TRIANGLELIST")
-    context.ia_set_input_layout(layout)
-    context.vs_set_shader(vs)
-    context.vs_set_constant_buffers(0, 1, [cbuffer0])
-    context.ps_set_shader(ps)
-    context.ps_set_constant_buffers(1, 1, [material_buffer])
-    context.ps_set_samplers(0, 1, [sampler])
-    for vbuffer, stride, ibuffer, count, obj in objects:
-        constants["wmatrix"] = xm.XMStoreFloat4x4(obj.world)
-        mapped = context.map(cbuffer0, 0, "D3D11_MAP_WRITE_DISCARD", 0)
-        mapped.write(constants)                                    # memcpy, no XMMatrixTranspose
-        context.unmap(cbuffer0, 0)
-        m = assets.MATERIALS[obj.material]
-        material = np.zeros((), MATERIAL)
-        material["mat_specular"] = (*m.f0, 0.0)
-        material["mat_params"] = (m.roughness, m.metalness, obj.material / 1023.0, 0.0)
-        mapped = context.map(material_buffer, 0, "D3D11_MAP_WRITE_DISCARD", 0)
-        mapped.write(material)
-        context.unmap(material_buffer, 0)
-        context.ps_set_shader_resources(0, 1, [textures[obj.material]])
-        context.ia_set_vertex_buffers(0, 1, [vbuffer], [stride], [0])
-        context.ia_set_index_buffer(ibuffer, "DXGI_FORMAT_R32_UINT", 0)
-        context.draw_indexed(count, 0, 0)
+    gbuffer = lesson.helper("gbuffer")
+    gb, _items = gbuffer.render(lesson, width, height, gbuffer.chapter_scene, time=time)
 
     # Fig. 4.1: the surfaces as pictures (what a debug view of the G-buffer would show)
-    normal = normal_tex.to_numpy()                                 # float RGBA: n and index/1023
+    normal = gb.normal.texture.to_numpy()                          # float RGBA: n and index/1023
     background = normal[..., :3].any(axis=-1, keepdims=True)
     shown_normal = np.where(background, normal[..., :3] * 0.5 + 0.5, 0.0)
     index = np.where(background[..., 0], np.rint(normal[..., 3] * 1023.0), 0.0)
@@ -177,5 +34,13 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
         out[..., :3] = np.clip(grey * 255.0 + 0.5, 0, 255).astype(np.uint8)
         return out
 
-    return {"albedo": rgba8(diffuse_tex), "normals": picture(shown_normal), "specular": rgba8(specular_tex),
-            "depth": picture(rgba8(depth_srv)[..., 0] / 255.0), "materials": picture(index / 4.0)}
+    pictures = {"albedo": rgba8(gb.diffuse.texture), "normals": picture(shown_normal),
+                "specular": rgba8(gb.specular.texture), "depth": picture(rgba8(gb.depth_srv)[..., 0] / 255.0),
+                "materials": picture(index / 4.0)}
+
+    # Fig. 4.1 f: the 3D scene after applying all lights - lesson 4.2's point lights, each read
+    # from the G-buffer through its light volume, summed with ONE + ONE
+    lights = lesson.helper("light_volumes")
+    point_lights = lights.point_light_buffers(lights.point_lights(), gb.camera.eye)
+    pictures.update(lights.draw(lesson, gb, {"lit": (lights.point_light_shader(), point_lights)}))
+    return pictures

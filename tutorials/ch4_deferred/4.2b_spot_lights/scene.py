@@ -1,7 +1,7 @@
 """Section 4.2: a spot light in deferred lighting (the cone of Sect. 3.1, Fig. 3.1).
 
-The passes are those of lesson 4.2 (its ``scene.py``, loaded below: the G-buffer pass of lesson
-4.1, then the light volume's three stencil passes, ONE + ONE blending), for one spot light
+The passes are those of lesson 4.2 (the chapter's ``gbuffer.py`` and ``light_volumes.py``: the
+G-buffer pass of lesson 4.1, then the light volume's three stencil passes, ONE + ONE blending), for one spot light
 pointing straight down at an open part of the floor - outer angle 30 degrees, inner 20, falloff
 1 - with the lighting shader ``ch4_02_ps_spot_cone.lesson.hlsl`` (lesson 4.2's point light times
 the cone factor Sp).  The spot's volume is the point light's sphere of its range (the book's
@@ -16,12 +16,12 @@ the sphere.
 
 from __future__ import annotations
 
-import importlib.util
 import math
 from pathlib import Path
 
 import numpy as np
 
+import hlslpy
 from hlslpy import xmath as xm
 
 HERE = Path(__file__).resolve().parent
@@ -33,15 +33,6 @@ OUTER, INNER, FALLOFF = 30.0, 20.0, 1.0  # degrees, degrees, the shaping exponen
 RANGE = 2.5                              # 1.8 / cos(30) = 2.08 reaches the pool's edge; the camera stays outside
 
 
-def _lesson_4_2():
-    path = HERE.parent / "4.2_light_volumes" / "scene.py"
-    spec = importlib.util.spec_from_file_location("hlslpy_lesson_4_2_passes", path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
     light = np.zeros((), LIGHT)
     light["l_color"] = (0.6, 0.57, 0.5, 1.0)
@@ -51,10 +42,9 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     light["l_range"] = (0.1, RANGE, 0.0, 0.0)
     lights = [(SPOT_POS, RANGE, light)]
     ps = HERE / "ch4_02_ps_spot_cone.lesson.hlsl"
-    passes = _lesson_4_2()
-    out = passes.render_deferred(lesson, width, height, {
-        "spot": (ps, None, lights),
-        "as_printed": (ps, {"AS_PRINTED": "1"}, lights),
-    })
-    del out["albedo"]
-    return out
+    gbuffer, volumes = lesson.helper("gbuffer"), lesson.helper("light_volumes")
+    gb, _items = gbuffer.render(lesson, width, height, gbuffer.chapter_scene, time=time)
+    return volumes.draw(lesson, gb, {
+        "spot": (hlslpy.compile(ps, profile="ps_5_0"), lights),
+        "as_printed": (hlslpy.compile(ps, profile="ps_5_0", defines={"AS_PRINTED": "1"}), lights),
+    }, back_buffer_format="DXGI_FORMAT_R8G8B8A8_UNORM")
