@@ -119,6 +119,16 @@ class Lesson:
             _HELPERS[key] = mod
         return _HELPERS[key]
 
+    def scene_module(self) -> Any:
+        """The lesson's ``scene.py`` as a fresh module (another lesson may reuse its passes)."""
+        if not self.has_scene:
+            raise TutorialError(f"lesson {self.id} ({self.title}) has no scene script yet ({self.scene_path})")
+        spec = importlib.util.spec_from_file_location(f"hlslpy_lesson_{self.id.replace('.', '_')}", self.scene_path)
+        assert spec is not None and spec.loader is not None
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        return mod
+
     @property
     def variants_path(self) -> Path:
         return self.folder / "variants.json"
@@ -131,19 +141,27 @@ class Lesson:
 
     def variant(self, name: str) -> Variant:
         """A book listing with the lesson's recorded edits applied (see :func:`apply_edits`):
-        the listing's text stays in one place, the lesson keeps only what it changes."""
+        the listing's text stays in one place, the lesson keeps only what it changes.  ``base`` is
+        a catalog id, a corrected copy (``*.fixed.hlsl``) or ``LESSON:VARIANT``, another lesson's
+        variant as it runs."""
         specs = _read_variants(self.variants_path) if self.variants_path.is_file() else {}
         if name not in specs:
             raise TutorialError(f"lesson {self.id}: no variant {name!r} in {self.variants_path}"
                                 + (f"; it has {', '.join(specs)}" if specs else ""))
         spec = specs[name]
-        base = spec.get("base", "")
-        base_path = self.fixed_listing(base) if base.endswith(".fixed.hlsl") else self.listing(base)
+        base = str(spec.get("base", ""))
+        if ":" in base:                                # "4.2:NAME": another lesson's variant, as it runs
+            other = lesson(base.split(":", 1)[0]).variant(base.split(":", 1)[1])
+            base_path, base_text = ROOT.parent / other.path, other.text
+        else:
+            base_path = self.fixed_listing(base) if base.endswith(".fixed.hlsl") else self.listing(base)
+            base_text = base_path.read_text(encoding="utf-8")
         where = f"{self.variants_path.relative_to(ROOT.parent)}: variant {name!r}"
-        text = apply_edits(base_path.read_text(encoding="utf-8"), spec.get("edits", []), where=where,
+        text = apply_edits(base_text, spec.get("edits", []), where=where,
                            base=base_path.relative_to(ROOT.parent), listing=self.listing)
+        why = spec.get("why", "")
         return Variant(name, (self.folder / name).relative_to(ROOT.parent), base_path, text,
-                       " ".join(spec.get("why", [])) if isinstance(spec.get("why"), list) else spec.get("why", ""))
+                       " ".join(why) if isinstance(why, list) else str(why))
 
     def compile_variant(self, name: str, **options: Any) -> Any:
         """Compile a variant under its own name (diagnostics and traces show the edited text's
@@ -256,12 +274,7 @@ def _edit_lines(value: Any, where: str, listing: Callable[[str], Path] | None) -
 
 
 def _scene_function(lesson: Lesson) -> Callable[..., dict[str, Any]]:
-    if not lesson.has_scene:
-        raise TutorialError(f"lesson {lesson.id} ({lesson.title}) has no scene script yet ({lesson.scene_path})")
-    spec = importlib.util.spec_from_file_location(f"hlslpy_lesson_{lesson.id.replace('.', '_')}", lesson.scene_path)
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = lesson.scene_module()
     fn = getattr(mod, "render", None)
     if not callable(fn):
         raise TutorialError(f"{lesson.scene_path} defines no render(lesson, *, width, height, time)")

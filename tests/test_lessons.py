@@ -101,7 +101,9 @@ def test_every_variant_applies_to_its_listing_and_compiles():
     for les in tut.lessons():
         for name in les.variant_names():
             v = les.variant(name)
-            assert "[lesson]" in v.text and v.text != v.base.read_text(encoding="utf-8"), (les.id, name)
+            assert "[lesson]" in v.text, (les.id, name)
+            if v.base.is_file():                             # not another lesson's variant
+                assert v.text != v.base.read_text(encoding="utf-8"), (les.id, name)
             assert les.compile_variant(name, profile="ps_5_0").origin["name"] == str(v.path)
 
 
