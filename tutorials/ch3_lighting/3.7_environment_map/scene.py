@@ -1,10 +1,8 @@
 """Section 3.7: environment mapping with a cube texture - spheres of roughness 0.3 to 0.6, each
 with its own albedo, reflecting the cube map around them (Fig. 3.17).
 
-Each block below is one piece of the C++ set-up, in the order of the book's examples,
-translated to hlslpy's Device/DeviceContext (the C++ method names in snake_case, same
-arguments).  Every sphere is one frame of Example9 (lesson 3.4d) drawn into its own square
-viewport of the back buffer.  The pixel shader is ``ch3_07_ps_envmap.lesson.hlsl`` next to
+Every sphere is one frame of Example9 (lesson 3.4d; the chapter's ``example9.py``: the C++
+set-up in snake_case) drawn into its own square viewport of the back buffer.  The pixel shader is ``ch3_07_ps_envmap.lesson.hlsl`` next to
 this file: Appendix 3 with the fragment's cube-map lookup multiplying the albedo, the material
 in the shader constants of ``$Globals``.  The cube map is ``hlslpy.assets.cube_environment``:
 a blue sky with a sun, a hazy horizon and a checkered ground (the book shows its cube map,
@@ -19,66 +17,22 @@ import numpy as np
 
 import hlslpy
 from hlslpy import assets
-from hlslpy import xmath as xm
-from hlslpy.pipeline.clip import Viewport
-from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture2DDesc
-from hlslpy.pipeline.states import FLT_MAX, DepthStencilDesc, RasterizerDesc, SamplerDesc
-from hlslpy.tutorial import rgba8
+from hlslpy.pipeline.resources import SubresourceData, Texture2DDesc
 
 HERE = Path(__file__).resolve().parent
 # (albedo_0, roughness) of the objects, left to right: silver, gold, Appendix 3's warm albedo, blue
 OBJECTS = (((0.95, 0.95, 0.95), 0.3), ((1.0, 0.86, 0.56), 0.4), ((0.6, 0.48, 0.36), 0.5),
            ((0.56, 0.75, 0.95), 0.6))
-
-# 3.1: the constant buffer CBUFFER0 as the C++ fills it - time0, the two matrices, struct LIGHT
-# {color, position, direction, parametrs} and the camera position: 14 XMFLOAT4, 224 bytes
-CBUFFER0 = np.dtype([("time0", "<f4", 4), ("vpmatrix", "<f4", (4, 4)), ("wmatrix", "<f4", (4, 4)),
-                     ("l_color", "<f4", 4), ("l_pos", "<f4", 4), ("l_dir", "<f4", 4),
-                     ("l_param", "<f4", 4), ("view_pos", "<f4", 4)])
 # the pixel shader's $Globals: float3 material_albedo; float material_roughness; (16 bytes)
 GLOBALS = np.dtype([("material_albedo", "<f4", 3), ("material_roughness", "<f4")])
 
 
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
-    # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM) and the depth buffer
-    device, context = hlslpy.create_device()
-    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
-                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
-    target = device.create_render_target_view(back_buffer)
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
-                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
-    depth_stencil = device.create_depth_stencil_view(depth)
-    context.om_set_render_targets([target], depth_stencil)
+    example9 = lesson.helper("example9")
+    frame = example9.create(lesson, width, height, time=time)
+    device, context = frame.device, frame.context
     # one square viewport per object, a row in the middle of the window
-    size = min(width // len(OBJECTS), height)
-    x0, y0 = (width - size * len(OBJECTS)) // 2, (height - size) // 2
-    panels = [Viewport(x0 + i * size, y0, size, size, 0.0, 1.0) for i in range(len(OBJECTS))]
-
-    # 3.1: struct VERTEX { XMFLOAT3 pos; XMFLOAT3 normal; XMFLOAT4 color; XMFLOAT2 tex; } (48 bytes)
-    # for the sphere of Figs. 1.1/1.4: 1600 triangles, 861 vertices, the author's CreateSphere
-    sphere = assets.sphere(1600)
-    vertices = np.hstack([sphere.positions, sphere.normals, sphere.colors, sphere.texcoords]).astype(np.float32)
-    vbuffer = device.create_buffer(
-        BufferDesc(byte_width=vertices.nbytes, usage="D3D11_USAGE_DYNAMIC", bind_flags="D3D11_BIND_VERTEX_BUFFER",
-                   cpu_access_flags="D3D11_CPU_ACCESS_WRITE", misc_flags=0, structure_byte_stride=0),
-        SubresourceData(vertices))
-    indices = np.asarray(sphere.indices, np.uint32)
-    ibuffer = device.create_buffer(
-        BufferDesc(byte_width=indices.nbytes, usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_INDEX_BUFFER"),
-        SubresourceData(indices))
-
-    # 3.4: "the vertex shader remains unchanged" - Appendix 2's - with the 4-element layout
-    vs = device.create_vertex_shader(hlslpy.compile(lesson.listing("app2_vs_phong"), profile="vs_5_0"))
-    layout = device.create_input_layout([
-        InputElementDesc("POSITION", 0, "DXGI_FORMAT_R32G32B32_FLOAT", 0, 0, "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("NORMAL", 0, "DXGI_FORMAT_R32G32B32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("COLOR", 0, "DXGI_FORMAT_R32G32B32A32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("TEXCOORD", 0, "DXGI_FORMAT_R32G32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-    ], vs)
+    (panels,) = example9.panel_grid(width, height, len(OBJECTS))
     # App. 3 with the environment-map fragment
     ps = device.create_pixel_shader(hlslpy.compile(HERE / "ch3_07_ps_envmap.lesson.hlsl", profile="ps_5_0"))
 
@@ -91,68 +45,19 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
                       bind_flags="D3D11_BIND_SHADER_RESOURCE", misc_flags="D3D11_RESOURCE_MISC_TEXTURECUBE"),
         [SubresourceData(assets.texel_bytes(face), 128 * 4, 0) for face in faces])
     cubemap = device.create_shader_resource_view(cube)
-    # 2.9: the linear sampler in s0 (for a cube the address mode does not matter)
-    sampler = device.create_sampler_state(SamplerDesc(
-        filter="D3D11_FILTER_MIN_MAG_MIP_LINEAR", address_u="D3D11_TEXTURE_ADDRESS_WRAP",
-        address_v="D3D11_TEXTURE_ADDRESS_WRAP", address_w="D3D11_TEXTURE_ADDRESS_WRAP", mip_lod_bias=0.0,
-        max_anisotropy=1, comparison_func="D3D11_COMPARISON_ALWAYS", border_color=(0.0, 0.0, 0.0, 0.0),
-        min_lod=0.0, max_lod=FLT_MAX))
-
-    # 3.1: the constant buffer, ByteWidth sizeof(XMFLOAT4)*14, DYNAMIC, CPU write
-    cbuffer0 = device.create_buffer(
-        BufferDesc(byte_width=CBUFFER0.itemsize, usage="D3D11_USAGE_DYNAMIC", bind_flags="D3D11_BIND_CONSTANT_BUFFER",
-                   cpu_access_flags="D3D11_CPU_ACCESS_WRITE", misc_flags=0, structure_byte_stride=0))
-
-    # and the pixel shader's constant buffer $Globals (b0) with the sphere's material
-    globals_buffer = device.create_buffer(
-        BufferDesc(byte_width=GLOBALS.itemsize, usage="D3D11_USAGE_DYNAMIC", bind_flags="D3D11_BIND_CONSTANT_BUFFER",
-                   cpu_access_flags="D3D11_CPU_ACCESS_WRITE", misc_flags=0, structure_byte_stride=0))
-
-    # 2.4 / 2.10: no culling, the depth test on
-    context.rs_set_state(device.create_rasterizer_state(RasterizerDesc(
-        fill_mode="D3D11_FILL_SOLID", cull_mode="D3D11_CULL_NONE", front_counter_clockwise=False,
-        depth_bias=0, depth_bias_clamp=0.0, slope_scaled_depth_bias=0.0, depth_clip_enable=True,
-        scissor_enable=False, multisample_enable=False, antialiased_line_enable=False)))
-    context.om_set_depth_stencil_state(device.create_depth_stencil_state(DepthStencilDesc(depth_enable=True)), 0)
-
-    # Example9's camera at (0, 0, 3) looking along -z, FovLH(XM_PIDIV4, 1.0f, 0.1f, 100.0f) (square panels)
-    pos, at, up = xm.XMFLOAT3(0.0, 0.0, 3.0), xm.XMFLOAT3(0.0, 0.0, -1.0), xm.XMFLOAT3(0.0, 1.0, 0.0)
-    view = xm.XMMatrixLookAtLH(xm.XMLoadFloat3(pos), xm.XMVectorAdd(xm.XMLoadFloat3(at), xm.XMLoadFloat3(pos)),
-                               xm.XMLoadFloat3(up))
-    project = xm.XMMatrixPerspectiveFovLH(xm.XM_PIDIV4, 1.0, 0.1, 100.0)
-    constants = np.zeros((), CBUFFER0)
-    constants["time0"] = (time * 60.0, 0.0, 0.0, 0.0)
-    constants["vpmatrix"] = xm.XMStoreFloat4x4(xm.XMMatrixMultiply(view, project))
-    constants["wmatrix"] = xm.XMStoreFloat4x4(xm.XMMatrixIdentity())
-    # 3.1: LIGHT - Example9's white point light at (1.8, 1.8, 3.0): up, left and towards the camera
-    constants["l_color"] = (1.0, 1.0, 1.0, 1.0)
-    constants["l_pos"] = (1.8, 1.8, 3.0, 1.0)
-    constants["l_dir"] = xm.XMVector3Normalize(xm.XMVectorSet(-1.0, 0.0, 0.0, 0.0))
-    constants["l_param"] = (1.0, 0.0, 0.0, 0.0)
-    constants["view_pos"] = (*pos, 1.0)
-    mapped = context.map(cbuffer0, 0, "D3D11_MAP_WRITE_DISCARD")
-    mapped.write(constants)                                        # memcpy, no XMMatrixTranspose
-    context.unmap(cbuffer0, 0)
-
-    # the frame: one DrawIndexed(4800, 0, 0) per object, its material mapped into $Globals first
-    context.ia_set_vertex_buffers(0, 1, [vbuffer], [vertices.itemsize * 12], [0])
-    context.ia_set_index_buffer(ibuffer, "DXGI_FORMAT_R32_UINT", 0)
-    context.ia_set_primitive_topology("D3D11_PRIMITIVE_TOPOLOGY_TRIANGLELIST")
-    context.ia_set_input_layout(layout)
-    context.vs_set_shader(vs)
-    context.vs_set_constant_buffers(0, 1, [cbuffer0])
+    # the pixel shader, its $Globals (b0), the cube in t0 and the linear sampler in s0 (2.9; for
+    # a cube the address mode does not matter)
     context.ps_set_shader(ps)
+    globals_buffer = frame.constant_buffer(GLOBALS)
     context.ps_set_constant_buffers(0, 1, [globals_buffer])
     context.ps_set_shader_resources(0, 1, [cubemap])
-    context.ps_set_samplers(0, 1, [sampler])
-    context.clear_render_target_view(target, (0.0, 0.0, 0.0, 1.0))
-    context.clear_depth_stencil_view(depth_stencil, "D3D11_CLEAR_DEPTH|D3D11_CLEAR_STENCIL", 1.0, 0)
-    for panel, (albedo, roughness) in zip(panels, OBJECTS, strict=True):
-        material = np.zeros((), GLOBALS)
-        material["material_albedo"], material["material_roughness"] = albedo, roughness
-        mapped = context.map(globals_buffer, 0, "D3D11_MAP_WRITE_DISCARD")
-        mapped.write(material)
-        context.unmap(globals_buffer, 0)
-        context.rs_set_viewports([panel])
-        context.draw_indexed(len(indices), 0, 0)
-    return {"environment": rgba8(back_buffer)}
+    context.ps_set_samplers(0, 1, [frame.linear_sampler()])
+
+    def material(albedo, roughness: float) -> np.ndarray:
+        m = np.zeros((), GLOBALS)
+        m["material_albedo"], m["material_roughness"] = albedo, roughness
+        return m
+
+    frame.clear()
+    return {"environment": frame.draw_panels(globals_buffer, [
+        (panel, material(albedo, roughness)) for panel, (albedo, roughness) in zip(panels, OBJECTS, strict=True)])}
