@@ -41,6 +41,8 @@ class Frame:
     target: Any
     depth_stencil: Any
     index_count: int
+    cbuffer0: Any = None
+    constants: Any = None
 
     def constant_buffer(self, dtype: np.dtype) -> Any:
         """A DYNAMIC constant buffer with CPU write, ByteWidth = the struct's size (3.1)."""
@@ -86,6 +88,22 @@ class Frame:
         return rgba8(self.back_buffer)
 
 
+def wood_texture(size: int = 256) -> np.ndarray:
+    """A stand-in for wood2.dds: brown growth rings running down the texture with a gentle
+    waviness and fine grain, seamless in u and v (WRAP), as RGBA8 texels."""
+    rng = np.random.default_rng(9)
+    v, u = np.meshgrid((np.arange(size) + 0.5) / size, (np.arange(size) + 0.5) / size, indexing="ij")
+    wave = np.zeros_like(u)
+    for k in range(5):                                   # a few sines of whole periods: it tiles
+        fu, fv = rng.integers(0, 3), rng.integers(1, 4)
+        wave += np.sin(2 * np.pi * (fu * u + fv * v) + rng.uniform(0, 2 * np.pi)) / (k + 1.5)
+    rings = 20 * u + 0.3 * wave
+    late = ((rings - np.floor(rings)) ** 2.5)[..., None]  # 0 early wood (light) .. 1 late wood (dark)
+    grain = 1 + 0.05 * np.sin(2 * np.pi * (96 * u + 4 * wave))[..., None]
+    rgb = np.clip((np.array([0.78, 0.56, 0.34]) * (1 - late) + np.array([0.45, 0.27, 0.13]) * late) * grain, 0, 1)
+    return (np.concatenate([rgb, np.ones_like(rgb[..., :1])], axis=-1) * 255 + 0.5).astype(np.uint8)
+
+
 def panel_grid(width: int, height: int, columns: int, rows: int = 1) -> list[list[Viewport]]:
     """Square viewports, a row of ``columns`` per row, the grid centred in the window: every panel
     is a window of aspect 1, the AspectRatio Example9 passes (1.0f)."""
@@ -96,8 +114,10 @@ def panel_grid(width: int, height: int, columns: int, rows: int = 1) -> list[lis
 
 
 def create(lesson, width: int, height: int, *, time: float = 0.0,
-           light_pos: tuple[float, float, float] = LIGHT_POS) -> Frame:
-    """Example9's frame up to the pixel shader: buffers, vertex shader, states, CBUFFER0, bound."""
+           light_pos: tuple[float, float, float] = LIGHT_POS, aspect: float = 1.0) -> Frame:
+    """Example9's frame up to the pixel shader: buffers, vertex shader, states, CBUFFER0, bound.
+    ``aspect`` is the projection's AspectRatio: Example9's 1.0f for square panels, the window's
+    width/height for a scene drawn over the whole window."""
     # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM) and the depth buffer
     device, context = hlslpy.create_device()
     back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
@@ -135,7 +155,7 @@ def create(lesson, width: int, height: int, *, time: float = 0.0,
     frame = Frame(device, context, back_buffer, target, depth_stencil, len(indices))
 
     # 3.1: the constant buffer, ByteWidth sizeof(XMFLOAT4)*14, DYNAMIC, CPU write
-    cbuffer0 = frame.constant_buffer(CBUFFER0)
+    cbuffer0 = frame.cbuffer0 = frame.constant_buffer(CBUFFER0)
 
     # 2.4 / 2.10: no culling, the depth test on
     context.rs_set_state(device.create_rasterizer_state(RasterizerDesc(
@@ -148,8 +168,8 @@ def create(lesson, width: int, height: int, *, time: float = 0.0,
     pos, at, up = xm.XMFLOAT3(0.0, 0.0, 3.0), xm.XMFLOAT3(0.0, 0.0, -1.0), xm.XMFLOAT3(0.0, 1.0, 0.0)
     view = xm.XMMatrixLookAtLH(xm.XMLoadFloat3(pos), xm.XMVectorAdd(xm.XMLoadFloat3(at), xm.XMLoadFloat3(pos)),
                                xm.XMLoadFloat3(up))
-    project = xm.XMMatrixPerspectiveFovLH(xm.XM_PIDIV4, 1.0, 0.1, 100.0)
-    constants = np.zeros((), CBUFFER0)
+    project = xm.XMMatrixPerspectiveFovLH(xm.XM_PIDIV4, aspect, 0.1, 100.0)
+    constants = frame.constants = np.zeros((), CBUFFER0)
     constants["time0"] = (time * 60.0, 0.0, 0.0, 0.0)
     constants["vpmatrix"] = xm.XMStoreFloat4x4(xm.XMMatrixMultiply(view, project))
     constants["wmatrix"] = xm.XMStoreFloat4x4(xm.XMMatrixIdentity())

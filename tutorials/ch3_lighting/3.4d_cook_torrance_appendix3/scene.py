@@ -5,7 +5,7 @@ The frame is Example9's (the chapter's ``example9.py``: the book's C++ set-up in
 order, the C++ method names in snake_case) in the window's centred square viewport.  Both
 shaders are the book's listings as printed: Appendix 2's vertex shader and Appendix 3's pixel
 shader with its own material (albedo (0.6, 0.48, 0.36), F0 0.04, Km 0, roughness 0.3, a faint
-ambient).  The author's texture wood2.dds is not in the book; ``wood_texture`` below makes a
+ambient).  The author's texture wood2.dds is not in the book; ``example9.wood_texture`` makes a
 wood-like stand-in from a formula.
 """
 
@@ -23,22 +23,6 @@ CBUFFER0 = np.dtype([("time0", "<f4", 4), ("vpmatrix", "<f4", (4, 4)), ("wmatrix
                      ("l_param", "<f4", 4), ("view_pos", "<f4", 4)])
 
 
-def wood_texture(size: int = 256) -> np.ndarray:
-    """A stand-in for wood2.dds: brown growth rings running down the texture with a gentle
-    waviness and fine grain, seamless in u and v (WRAP), as RGBA8 texels."""
-    rng = np.random.default_rng(9)
-    v, u = np.meshgrid((np.arange(size) + 0.5) / size, (np.arange(size) + 0.5) / size, indexing="ij")
-    wave = np.zeros_like(u)
-    for k in range(5):                                   # a few sines of whole periods: it tiles
-        fu, fv = rng.integers(0, 3), rng.integers(1, 4)
-        wave += np.sin(2 * np.pi * (fu * u + fv * v) + rng.uniform(0, 2 * np.pi)) / (k + 1.5)
-    rings = 20 * u + 0.3 * wave
-    late = ((rings - np.floor(rings)) ** 2.5)[..., None]  # 0 early wood (light) .. 1 late wood (dark)
-    grain = 1 + 0.05 * np.sin(2 * np.pi * (96 * u + 4 * wave))[..., None]
-    rgb = np.clip((np.array([0.78, 0.56, 0.34]) * (1 - late) + np.array([0.45, 0.27, 0.13]) * late) * grain, 0, 1)
-    return (np.concatenate([rgb, np.ones_like(rgb[..., :1])], axis=-1) * 255 + 0.5).astype(np.uint8)
-
-
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
     example9 = lesson.helper("example9")
     frame = example9.create(lesson, width, height, time=time)
@@ -51,7 +35,7 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     ps = device.create_pixel_shader(hlslpy.compile(lesson.listing("app3_ps_cook_torrance"), profile="ps_5_0"))
     # 2.9 / App. 3: the texture in t0 (LoadFromDDSFile("wood2.dds") + CreateShaderResourceView,
     # with its mip chain) and the sampler of Sect. 2.9 in s0: MIN_MAG_MIP_LINEAR, WRAP
-    texture = Texture.from_image(wood_texture(), format="DXGI_FORMAT_R8G8B8A8_UNORM", mips=0)
+    texture = Texture.from_image(example9.wood_texture(), format="DXGI_FORMAT_R8G8B8A8_UNORM", mips=0)
     context.ps_set_shader(ps)
     context.ps_set_shader_resources(0, 1, [device.create_shader_resource_view(texture)])
     context.ps_set_samplers(0, 1, [frame.linear_sampler()])
