@@ -1,6 +1,6 @@
 """Chapter 4's SSAO pass (Sect. 4.3, Appendix 6) over a drawn G-buffer, shared by 4.3 and 4.3b.
 
-A full-window quad (the pass-through vertex shader of 2.9) with the SSAO pixel shader reading
+A full-window quad (``screen_quad.py``: the pass-through vertex shader of 2.9) with the SSAO pixel shader reading
 the normal target (t1), the depth (t3) and the 64 x 64 random-vector texture of Fig. 4.9 (t7,
 ``hlslpy.assets.random_vectors``) through a point sampler with WRAP in s1, into one more render
 target of the G-buffer's kind, with the depth test off.
@@ -15,8 +15,7 @@ import numpy as np
 import hlslpy
 from hlslpy import assets, tutorial
 from hlslpy import xmath as xm
-from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture
+from hlslpy.pipeline.resources import Texture
 from hlslpy.pipeline.states import FLT_MAX, DepthStencilDesc, RasterizerDesc, SamplerDesc
 from hlslpy.tutorial import rgba8
 
@@ -45,29 +44,8 @@ def draw(lesson, gb, passes: list[tuple[Any, tuple[float, float, float, float]]]
     # 4.3: the AO target (of the kind of the G-buffer targets)
     ao = gb.target("DXGI_FORMAT_R8G8B8A8_UNORM")
 
-    # 2.9: the pass-through vertex shader (SV_POSITION, COLOR0, TEXCOORD0), its cbuffer TIME in
-    # b0, and the full-window quad
-    vs_quad = device.create_vertex_shader(hlslpy.compile(lesson.listing("ch2_09_vs_tex_full"), profile="vs_5_0"))
-    elements_2d = [
-        InputElementDesc("POSITION", 0, "DXGI_FORMAT_R32G32_FLOAT", 0, 0, "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("COLOR", 0, "DXGI_FORMAT_R32G32B32A32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("TEXCOORD", 0, "DXGI_FORMAT_R32G32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-    ]
-    layout_2d = device.create_input_layout(elements_2d, vs_quad)
-    quad = assets.quad()
-    quad_vertices = quad.interleaved(elements_2d)
-    quad_vbuffer = device.create_buffer(
-        BufferDesc(byte_width=len(quad_vertices), usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_VERTEX_BUFFER"),
-        SubresourceData(quad_vertices))
-    quad_indices = np.asarray(quad.indices, np.uint32)
-    quad_ibuffer = device.create_buffer(
-        BufferDesc(byte_width=quad_indices.nbytes, usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_INDEX_BUFFER"),
-        SubresourceData(quad_indices))
-    time_buffer = device.create_buffer(
-        BufferDesc(byte_width=16, usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_CONSTANT_BUFFER"),
-        SubresourceData(np.zeros(4, np.float32)))
+    # 2.9: the pass-through vertex shader and the full-window quad (the chapter's screen_quad.py)
+    quad = lesson.helper("screen_quad").create(lesson, device)
 
     # Fig. 4.9: the 64 x 64 random-vector texture; 4.3: filtering off - a POINT sampler, WRAP so
     # that the noise tiles over the screen - in s1
@@ -93,11 +71,7 @@ def draw(lesson, gb, passes: list[tuple[Any, tuple[float, float, float, float]]]
     context.om_set_depth_stencil_state(device.create_depth_stencil_state(DepthStencilDesc(depth_enable=False)), 0)
     context.om_set_blend_state(None, None, 0xFFFFFFFF)            # the default: no blending
     context.rs_set_state(device.create_rasterizer_state(RasterizerDesc(cull_mode="D3D11_CULL_NONE")))
-    context.ia_set_input_layout(layout_2d)
-    context.ia_set_vertex_buffers(0, 1, [quad_vbuffer], [len(quad_vertices) // quad.vertex_count], [0])
-    context.ia_set_index_buffer(quad_ibuffer, "DXGI_FORMAT_R32_UINT", 0)
-    context.vs_set_shader(vs_quad)
-    context.vs_set_constant_buffers(0, 1, [time_buffer])
+    quad.bind(context)
     context.ps_set_constant_buffers(0, 1, [null_buffer])
     context.ps_set_shader_resources(1, 1, [gb.normal.srv])
     context.ps_set_shader_resources(3, 1, [gb.depth_srv])
@@ -109,6 +83,6 @@ def draw(lesson, gb, passes: list[tuple[Any, tuple[float, float, float, float]]]
         gb.update(null_buffer, null)
         context.ps_set_shader(device.create_pixel_shader(shader))
         context.clear_render_target_view(ao.rtv, (1.0, 1.0, 1.0, 1.0))
-        context.draw_indexed(len(quad_indices), 0, 0)
+        quad.draw(context)
         pictures.append(rgba8(ao.texture))
     return pictures

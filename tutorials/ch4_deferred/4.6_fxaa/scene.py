@@ -85,28 +85,8 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
                    cpu_access_flags="D3D11_CPU_ACCESS_WRITE", misc_flags=0, structure_byte_stride=0))
 
     # 2.9: the pass-through vertex shader with texture coordinates (SV_POSITION, COLOR0,
-    # TEXCOORD0) and its 2D layout for the full-window quad; its cbuffer TIME in b0
-    vs_quad = device.create_vertex_shader(hlslpy.compile(lesson.listing("ch2_09_vs_tex_full"), profile="vs_5_0"))
-    elements_2d = [
-        InputElementDesc("POSITION", 0, "DXGI_FORMAT_R32G32_FLOAT", 0, 0, "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("COLOR", 0, "DXGI_FORMAT_R32G32B32A32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("TEXCOORD", 0, "DXGI_FORMAT_R32G32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-    ]
-    layout_2d = device.create_input_layout(elements_2d, vs_quad)
-    quad = assets.quad()
-    quad_vertices = quad.interleaved(elements_2d)
-    quad_vbuffer = device.create_buffer(
-        BufferDesc(byte_width=len(quad_vertices), usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_VERTEX_BUFFER"),
-        SubresourceData(quad_vertices))
-    quad_indices = np.asarray(quad.indices, np.uint32)
-    quad_ibuffer = device.create_buffer(
-        BufferDesc(byte_width=quad_indices.nbytes, usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_INDEX_BUFFER"),
-        SubresourceData(quad_indices))
-    time_buffer = device.create_buffer(
-        BufferDesc(byte_width=16, usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_CONSTANT_BUFFER"),
-        SubresourceData(np.zeros(4, np.float32)))
+    # TEXCOORD0), its 2D layout and the full-window quad; its cbuffer TIME in b0 (screen_quad.py)
+    quad = lesson.helper("screen_quad").create(lesson, device)
 
     # App. 10: the FXAA pixel shader as printed (sRGB toGamma) and with the pow(1/2.2) toGamma
     ps_fxaa = device.create_pixel_shader(hlslpy.compile(lesson.listing("app10_ps_fxaa"), profile="ps_5_0"))
@@ -164,17 +144,13 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     # sampler in s0, cbuffer Null in b0; once per FXAA shader
     context.om_set_render_targets([back_target], None)
     context.om_set_depth_stencil_state(depth_off, 0)
-    context.ia_set_input_layout(layout_2d)
-    context.ia_set_vertex_buffers(0, 1, [quad_vbuffer], [len(quad_vertices) // quad.vertex_count], [0])
-    context.ia_set_index_buffer(quad_ibuffer, "DXGI_FORMAT_R32_UINT", 0)
-    context.vs_set_shader(vs_quad)
-    context.vs_set_constant_buffers(0, 1, [time_buffer])
+    quad.bind(context)
     context.ps_set_shader_resources(0, 1, [scene_view])
     context.ps_set_samplers(0, 1, [linear_clamp])
     context.ps_set_constant_buffers(0, 1, [null_buffer])
     for name, ps in (("with_fxaa", ps_fxaa), ("with_fxaa_gamma22", ps_fxaa_22)):
         context.clear_render_target_view(back_target, (0.0, 0.0, 0.0, 1.0))
         context.ps_set_shader(ps)
-        context.draw_indexed(len(quad_indices), 0, 0)
+        quad.draw(context)
         pictures[name] = rgba8(back_buffer)
     return pictures
