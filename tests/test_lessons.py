@@ -97,14 +97,22 @@ def test_thick_lines_show_every_edge_at_golden_size():
     assert rows.max() > les.golden_size[0] // 2, "the base edge (a horizontal 0.01-wide line) is missing"
 
 
-def test_every_variant_applies_to_its_listing_and_compiles():
+def test_every_variant_applies_to_its_listing():
+    # (each variant is compiled and run by its lesson's render, checked against the golden images)
+    names = []
     for les in tut.lessons():
         for name in les.variant_names():
             v = les.variant(name)
             assert "[lesson]" in v.text, (les.id, name)
             if v.base.is_file():                             # not another lesson's variant
                 assert v.text != v.base.read_text(encoding="utf-8"), (les.id, name)
-            assert les.compile_variant(name, profile="ps_5_0").origin["name"] == str(v.path)
+            names.append(f"{les.id}:{name}")
+    assert "4.2:app4_ps_ws_position.lesson.hlsl" in names and len(names) >= 10
+
+
+def test_a_variant_compiles_under_its_own_name():
+    sh = tut.lesson("4.2").compile_variant("app4_ps_ws_position.lesson.hlsl", profile="ps_5_0")
+    assert sh.origin["name"] == "tutorials/ch4_deferred/4.2_light_volumes/app4_ps_ws_position.lesson.hlsl"
 
 
 def test_variant_edits_keep_the_listings_line_numbers_and_fail_on_a_bad_anchor():

@@ -4,7 +4,7 @@ sphere of Example9, lit from the left, for roughness 0.2, 0.4, 0.6, 0.8 and 1.
 Every sphere is one frame of Example9 (the chapter's ``example9.py``: the book's C++ set-up in
 snake_case) drawn into its own square viewport of the back buffer, the figure's panels side by
 side; the light is moved to the sphere's left as the text says.  Appendix 3 hard-codes ``roughness = 0.3`` and returns the full
-colour, so the pixel shader is ``app3_ps_cook_torrance.lesson.hlsl`` next to this file: the
+colour, so the pixel shader is ``app3_ps_cook_torrance.lesson.hlsl`` (``variants.json`` next to this file: the listing plus recorded edits): the
 listing with ``roughness`` a shader constant (a global, in the constant buffer ``$Globals``
 that the C++ fills per sphere) and the macro SHOW for the colour, compiled twice with
 ``defines`` (D3DCompileFromFile's pDefines): SHOW = G and SHOW = D.
@@ -15,8 +15,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-
-import hlslpy
 
 HERE = Path(__file__).resolve().parent
 ROUGHNESS = (0.2, 0.4, 0.6, 0.8, 1.0)
@@ -35,9 +33,8 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     (panels,) = example9.panel_grid(width, height, len(ROUGHNESS))
 
     # App. 3: the pixel shader, compiled with SHOW = G (Fig. 3.6) and with SHOW = D (Fig. 3.7)
-    source = HERE / "app3_ps_cook_torrance.lesson.hlsl"
-    pixel_shaders = {show: device.create_pixel_shader(hlslpy.compile(source, profile="ps_5_0",
-                                                                     defines={"SHOW": show}))
+    pixel_shaders = {show: device.create_pixel_shader(lesson.compile_variant(
+                         "app3_ps_cook_torrance.lesson.hlsl", profile="ps_5_0", defines={"SHOW": show}))
                      for show in ("G", "D")}
     # App. 3: Texture t0 and the sampler in s0; the pixel shader's constant buffer $Globals (b0)
     # with the sphere's roughness

@@ -6,7 +6,7 @@ row, roughness 0.2 ... 1 by column) with the albedos (0, 0.2, 0.7), (1, 0.1, 0) 
 Every sphere is one frame of Example9 (the chapter's ``example9.py``: the book's C++ set-up in
 snake_case) drawn into its own square viewport of the back buffer, the
 figure's panels side by side.  Appendix 3 hard-codes its material, so the pixel shader is
-``app3_ps_cook_torrance.lesson.hlsl`` next to this file: the listing without the ambient term
+``app3_ps_cook_torrance.lesson.hlsl`` (``variants.json`` next to this file: the listing plus recorded edits): the listing without the ambient term
 and with ``albedo_0``, ``Km``, ``F0_0`` and ``roughness`` shader constants (globals, in the
 constant buffer ``$Globals`` that the C++ fills per sphere).
 """
@@ -16,8 +16,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-
-import hlslpy
 
 HERE = Path(__file__).resolve().parent
 ROUGHNESS = (0.2, 0.4, 0.6, 0.8, 1.0)
@@ -42,7 +40,7 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
 
     # App. 3 with its material as shader constants, the texture in t0, the sampler in s0 and the
     # pixel shader's constant buffer $Globals (b0) with the sphere's material
-    ps = device.create_pixel_shader(hlslpy.compile(HERE / "app3_ps_cook_torrance.lesson.hlsl", profile="ps_5_0"))
+    ps = device.create_pixel_shader(lesson.compile_variant("app3_ps_cook_torrance.lesson.hlsl", profile="ps_5_0"))
     context.ps_set_shader_resources(0, 1, [frame.white_texture()])
     context.ps_set_samplers(0, 1, [frame.linear_sampler()])
     context.ps_set_shader(ps)

@@ -68,7 +68,7 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     surfaces = [corridor.groups[name] for name in ("floor", "left_wall", "right_wall")]   # (start, count)
 
     # the shaders and the 4-element layout of Sect. 3.1
-    vs = device.create_vertex_shader(hlslpy.compile(HERE / "app2_vs_phong.lesson.hlsl", profile="vs_5_0"))
+    vs = device.create_vertex_shader(lesson.compile_variant("app2_vs_phong.lesson.hlsl", profile="vs_5_0"))
     layout = device.create_input_layout([
         InputElementDesc("POSITION", 0, "DXGI_FORMAT_R32G32B32_FLOAT", 0, 0, "D3D11_INPUT_PER_VERTEX_DATA", 0),
         InputElementDesc("NORMAL", 0, "DXGI_FORMAT_R32G32B32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,

@@ -90,8 +90,8 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
 
     # App. 10: the FXAA pixel shader as printed (sRGB toGamma) and with the pow(1/2.2) toGamma
     ps_fxaa = device.create_pixel_shader(hlslpy.compile(lesson.listing("app10_ps_fxaa"), profile="ps_5_0"))
-    ps_fxaa_22 = device.create_pixel_shader(hlslpy.compile(HERE / "app10_ps_fxaa_gamma22.lesson.hlsl",
-                                                           profile="ps_5_0"))
+    ps_fxaa_22 = device.create_pixel_shader(lesson.compile_variant("app10_ps_fxaa_gamma22.lesson.hlsl",
+                                                                   profile="ps_5_0"))
     # App. 10: cbuffer Null in b0 - the resolution in pixels (float2, padded to 16 bytes)
     null_buffer = device.create_buffer(
         BufferDesc(byte_width=16, usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_CONSTANT_BUFFER"),
