@@ -3,7 +3,7 @@ from left to right and roughness 0.2 to 0.6 from bottom to top, Fig. 3.14.
 
 The vertex shader, camera and light are those of Example9 (lesson 3.4d, the chapter's
 ``example9.py``: the C++ set-up in snake_case), over the whole window; the
-pixel shader is ``app3_ps_cook_torrance.lesson.hlsl`` next to this file: Appendix 3 reading its
+pixel shader is ``app3_ps_cook_torrance.lesson.hlsl`` (``variants.json``): Appendix 3 reading its
 material from the buffer MATERIALS (b1) at the index the object's buffer OBJECT (b2) gives.
 The materials are written once; before each sphere's draw only its world matrix and its
 material index change.
@@ -15,7 +15,6 @@ from pathlib import Path
 
 import numpy as np
 
-import hlslpy
 from hlslpy import xmath as xm
 from hlslpy.pipeline.clip import Viewport
 from hlslpy.pipeline.resources import BufferDesc, SubresourceData
@@ -38,7 +37,7 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     frame = example9.create(lesson, width, height, time=time, aspect=width / height)
     device, context = frame.device, frame.context
     context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
-    ps = device.create_pixel_shader(hlslpy.compile(HERE / "app3_ps_cook_torrance.lesson.hlsl", profile="ps_5_0"))
+    ps = device.create_pixel_shader(lesson.compile_variant("app3_ps_cook_torrance.lesson.hlsl", profile="ps_5_0"))
 
     # App. 3: Texture t0 - a white texel (the spheres differ only by their materials) - and the
     # sampler of Sect. 2.9 in s0: MIN_MAG_MIP_LINEAR, WRAP
