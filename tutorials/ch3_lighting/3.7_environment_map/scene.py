@@ -2,8 +2,8 @@
 with its own albedo, reflecting the cube map around them (Fig. 3.17).
 
 Every sphere is one frame of Example9 (lesson 3.4d; the chapter's ``example9.py``: the C++
-set-up in snake_case) drawn into its own square viewport of the back buffer.  The pixel shader is ``ch3_07_ps_envmap.lesson.hlsl`` next to
-this file: Appendix 3 with the fragment's cube-map lookup multiplying the albedo, the material
+set-up in snake_case) drawn into its own square viewport of the back buffer.  The pixel shader
+is ``ch3_07_ps_envmap.lesson.hlsl`` (``variants.json`` next to this file): Appendix 3 with the fragment's cube-map lookup multiplying the albedo, the material
 in the shader constants of ``$Globals``.  The cube map is ``hlslpy.assets.cube_environment``:
 a blue sky with a sun, a hazy horizon and a checkered ground (the book shows its cube map,
 Figs. 3.15-3.16, but the file is not part of it).
@@ -15,7 +15,6 @@ from pathlib import Path
 
 import numpy as np
 
-import hlslpy
 from hlslpy import assets
 from hlslpy.pipeline.resources import SubresourceData, Texture2DDesc
 
@@ -34,7 +33,7 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     # one square viewport per object, a row in the middle of the window
     (panels,) = example9.panel_grid(width, height, len(OBJECTS))
     # App. 3 with the environment-map fragment
-    ps = device.create_pixel_shader(hlslpy.compile(HERE / "ch3_07_ps_envmap.lesson.hlsl", profile="ps_5_0"))
+    ps = device.create_pixel_shader(lesson.compile_variant("ch3_07_ps_envmap.lesson.hlsl", profile="ps_5_0"))
 
     # 3.7: the cube texture - six square faces +X, -X, +Y, -Y, +Z, -Z in one texture of ArraySize 6
     # with MiscFlags D3D11_RESOURCE_MISC_TEXTURECUBE (what LoadFromDDSFile makes of a cube DDS);
