@@ -78,7 +78,7 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
         InputElementDesc("TEXCOORD", 0, "DXGI_FORMAT_R32G32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
                          "D3D11_INPUT_PER_VERTEX_DATA", 0),
     ], vs)
-    ps = device.create_pixel_shader(hlslpy.compile(HERE / "ch3_05_hlsl_attenuation.lesson.hlsl", profile="ps_5_0"))
+    ps = device.create_pixel_shader(lesson.compile_variant("ch3_05_hlsl_attenuation.lesson.hlsl", profile="ps_5_0"))
 
     # 2.9: the stone texture in t0 (with its mip chain) and the linear/wrap sampler in s0
     texture = Texture.from_image(assets.stone(256), format="DXGI_FORMAT_R8G8B8A8_UNORM", mips=0)
