@@ -3,7 +3,7 @@ sphere of Example9 - Appendix 3's pixel shader with the lines of ch3_04_ps_mater
 
 The frame is Example9's (the chapter's ``example9.py``: the book's C++ set-up in the book's
 order, the C++ method names in snake_case) in the window's centred square viewport.  The pixel
-shader is ``ch3_04_ps_material_textures.lesson.hlsl`` next to this file (the fragment put into
+shader is ``ch3_04_ps_material_textures.lesson.hlsl`` (``variants.json`` next to this file) (the fragment put into
 Appendix 3).  Two pictures, one per variant of the fragment: ``two_textures`` - roughness in t1
 and metalness in t2, one channel each - and ``one_texture`` - metalness and roughness in the red
 and green of one texture in t1, DXGI_FORMAT_R8G8_UNORM (the book's R8G8_UINT cannot be
@@ -17,7 +17,6 @@ from pathlib import Path
 
 import numpy as np
 
-import hlslpy
 from hlslpy.pipeline.resources import Texture
 
 HERE = Path(__file__).resolve().parent
@@ -43,9 +42,9 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     ((square,),) = example9.panel_grid(width, height, 1)
 
     # 3.4: Appendix 3 with the fragment's lines, compiled for each of its two variants
-    source = HERE / "ch3_04_ps_material_textures.lesson.hlsl"
-    ps_two = device.create_pixel_shader(hlslpy.compile(source, profile="ps_5_0"))
-    ps_one = device.create_pixel_shader(hlslpy.compile(source, profile="ps_5_0", defines={"ONE_TEXTURE": "1"}))
+    source = "ch3_04_ps_material_textures.lesson.hlsl"
+    ps_two = device.create_pixel_shader(lesson.compile_variant(source, profile="ps_5_0"))
+    ps_one = device.create_pixel_shader(lesson.compile_variant(source, profile="ps_5_0", defines={"ONE_TEXTURE": "1"}))
 
     # 2.9 / App. 3: the colour texture in t0 (LoadFromDDSFile("wood2.dds") + CreateShaderResourceView,
     # with its mip chain) and the sampler of Sect. 2.9 in s0: MIN_MAG_MIP_LINEAR, WRAP
