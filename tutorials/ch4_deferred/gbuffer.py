@@ -18,7 +18,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 import hlslpy
-from hlslpy import assets
+from hlslpy import assets, tutorial
 from hlslpy import xmath as xm
 from hlslpy.pipeline.clip import Viewport
 from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
@@ -33,8 +33,6 @@ from hlslpy.pipeline.resources import (
 from hlslpy.pipeline.states import FLT_MAX, DepthStencilDesc, RasterizerDesc, SamplerDesc
 
 HERE = Path(__file__).resolve().parent
-# the G-buffer pixel shader as lesson 4.1 assembles it (Sect. 4.1's fragment, verbatim)
-GBUFFER_PS = HERE / "4.1_gbuffer" / "ch4_01_ps_gbuffer_output.lesson.hlsl"
 
 # 3.1: CBUFFER0 of Appendix 2's vertex shader: time0, the two matrices, LIGHT and the camera
 CBUFFER0 = np.dtype([("time0", "<f4", 4), ("vpmatrix", "<f4", (4, 4)), ("wmatrix", "<f4", (4, 4)),
@@ -208,7 +206,9 @@ def draw(lesson, gb: GBuffer, items: list[Item]) -> GBuffer:
     device, context = gb.device, gb.context
     vs = device.create_vertex_shader(hlslpy.compile(lesson.listing("app2_vs_phong"), profile="vs_5_0"))
     layout = device.create_input_layout(ELEMENTS, vs)
-    ps = device.create_pixel_shader(hlslpy.compile(GBUFFER_PS, profile="ps_5_0"))
+    # the G-buffer pixel shader as lesson 4.1 assembles it around Sect. 4.1's fragment (its variants.json)
+    ps = device.create_pixel_shader(tutorial.lesson("4.1").compile_variant("ch4_01_ps_gbuffer_output.lesson.hlsl",
+                                                                           profile="ps_5_0"))
 
     # 2.9 / 3.6: the textures - the stone of Fig. 3.20 for the floor, a plain texture of the
     # material's albedo for the other objects - and the linear/wrap sampler in s0

@@ -1,7 +1,7 @@
 """Section 4.1: the G-buffer, Fig. 4.1.
 
 The chapter-4 scene (``hlslpy.assets.scene_objects``) is drawn once with Appendix 2's vertex
-shader and the G-buffer pixel shader of Sect. 4.1 (``ch4_01_ps_gbuffer_output.lesson.hlsl``)
+shader and the G-buffer pixel shader of Sect. 4.1 (``ch4_01_ps_gbuffer_output.lesson.hlsl``, ``variants.json``)
 into three render targets at once - diffuse + roughness, normal + material index, specular +
 metalness - and the depth buffer of Appendix 1 that is also a shader resource; the pass itself is
 ``gbuffer.py`` in the chapter folder, shared by the chapter's lessons (the book's C++ calls in
