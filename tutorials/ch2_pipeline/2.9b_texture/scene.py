@@ -1,7 +1,7 @@
 """Section 2.9, second part: the rectangle of Example4 covered by a texture, Fig. 2.16.
 
-Each block below is one piece of the book's C++ set-up, in the book's order, translated to
-hlslpy's Device/DeviceContext (the C++ method names in snake_case, same arguments).  The
+The frame is Example4's rectangle (the chapter's ``example4.py``: the book's C++ set-up in the
+book's order, the C++ method names in snake_case); this file chooses the pixel shader.  The
 author's Example4 loads a brick wall from ``Brick_D.dds``; this lesson generates a stone wall
 of the same kind (``hlslpy.assets.stone``) instead of reading a file.
 """
@@ -11,98 +11,12 @@ from __future__ import annotations
 import numpy as np
 
 import hlslpy
-from hlslpy import assets
-from hlslpy.pipeline.clip import Viewport
-from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture2DDesc
-from hlslpy.pipeline.states import FLT_MAX, DepthStencilDesc, RasterizerDesc, SamplerDesc
-from hlslpy.tutorial import rgba8
 
 
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
-    # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM) and its render target view
-    device, context = hlslpy.create_device()
-    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
-                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
-    target = device.create_render_target_view(back_buffer)
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
-                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
-    depth_stencil = device.create_depth_stencil_view(depth)
-    context.om_set_render_targets([target], depth_stencil)
-    context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
-
-    # 2.9: struct VERTEX { XMFLOAT2 pos; XMFLOAT4 color; XMFLOAT2 tex; }, the author's Example4
-    # rectangle: tex (0, 0) at the top-left corner, (1, 1) at the bottom-right one
-    rectangle = np.array([
-        # pos          color                 tex
-        [-0.9, 0.9,    1.0, 0.0, 0.0, 1.0,   0.0, 0.0],    # v0: top-left, red
-        [-0.9, -0.9,   0.0, 1.0, 0.0, 1.0,   0.0, 1.0],    # v1: bottom-left, green
-        [0.9, 0.9,     0.0, 0.0, 1.0, 1.0,   1.0, 0.0],    # v2: top-right, blue
-        [0.9, -0.9,    1.0, 1.0, 0.0, 1.0,   1.0, 1.0],    # v3: bottom-right, yellow
-    ], np.float32)
-    vbuffer = device.create_buffer(
-        BufferDesc(byte_width=rectangle.nbytes, usage="D3D11_USAGE_DYNAMIC", bind_flags="D3D11_BIND_VERTEX_BUFFER",
-                   cpu_access_flags="D3D11_CPU_ACCESS_WRITE", misc_flags=0, structure_byte_stride=0),
-        SubresourceData(rectangle))
-    indices = np.array([0, 1, 2, 3], np.uint32)
-    ibuffer = device.create_buffer(
-        BufferDesc(byte_width=indices.nbytes, usage="D3D11_USAGE_DEFAULT", bind_flags="D3D11_BIND_INDEX_BUFFER"),
-        SubresourceData(indices))
-
-    # 2.9: the vertex shader of the first part and its three-element layout
-    vs = device.create_vertex_shader(hlslpy.compile(lesson.listing("ch2_09_vs_tex_full"), profile="vs_5_0"))
-    layout = device.create_input_layout([
-        InputElementDesc("POSITION", 0, "DXGI_FORMAT_R32G32_FLOAT", 0, 0, "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("COLOR", 0, "DXGI_FORMAT_R32G32B32A32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-        InputElementDesc("TEXCOORD", 0, "DXGI_FORMAT_R32G32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
-                         "D3D11_INPUT_PER_VERTEX_DATA", 0),
-    ], vs)
-    # 2.9: the texture-sampling pixel shader (Texture2D at t0, SamplerState at s0)
-    ps = device.create_pixel_shader(hlslpy.compile(lesson.listing("ch2_09_ps_texture"), profile="ps_5_0"))
-
-    # 2.8: the constant buffer TIME the vertex shader reads
-    cbuffer0 = device.create_buffer(
-        BufferDesc(byte_width=16, usage="D3D11_USAGE_DYNAMIC", bind_flags="D3D11_BIND_CONSTANT_BUFFER",
-                   cpu_access_flags="D3D11_CPU_ACCESS_WRITE", misc_flags=0, structure_byte_stride=0),
-        SubresourceData(np.zeros(4, np.float32)))
-
-    # 2.9: the sampler state - trilinear filtering, WRAP outside [0, 1]
-    sampler_state = device.create_sampler_state(SamplerDesc(
-        filter="D3D11_FILTER_MIN_MAG_MIP_LINEAR", address_u="D3D11_TEXTURE_ADDRESS_WRAP",
-        address_v="D3D11_TEXTURE_ADDRESS_WRAP", address_w="D3D11_TEXTURE_ADDRESS_WRAP",
-        mip_lod_bias=0.0, max_anisotropy=1, comparison_func="D3D11_COMPARISON_ALWAYS",
-        border_color=(0.0, 0.0, 0.0, 0.0), min_lod=0.0, max_lod=FLT_MAX))
-    context.ps_set_samplers(0, 1, [sampler_state])
-
-    # 2.9: the texture - LoadFromDDSFile + CreateShaderResourceView; here a generated stone
-    # wall (Texture.from_image builds the texture with its full mip chain, as a DDS file has it)
-    texture = hlslpy.Texture.from_image(assets.stone(256), format="DXGI_FORMAT_R8G8B8A8_UNORM")
-    texture_view = device.create_shader_resource_view(texture)
-    context.ps_set_shader_resources(0, 1, [texture_view])
-
-    # 2.4: the rasterizer state (no culling) and the depth-stencil state of the 2D examples
-    context.rs_set_state(device.create_rasterizer_state(RasterizerDesc(
-        fill_mode="D3D11_FILL_SOLID", cull_mode="D3D11_CULL_NONE", front_counter_clockwise=False,
-        depth_bias=0, depth_bias_clamp=0.0, slope_scaled_depth_bias=0.0, depth_clip_enable=True,
-        scissor_enable=False, multisample_enable=False, antialiased_line_enable=False)))
-    context.om_set_depth_stencil_state(device.create_depth_stencil_state(DepthStencilDesc(depth_enable=False)), 0)
-
-    # the frame counter (the vertex colours it animates are not used by this pixel shader)
-    time0 = time * 60.0
-
-    # the frame: clear, the time into CBuffer0, the strip DrawIndexed(4, 0, 0)
-    context.clear_render_target_view(target, (0.0, 0.0, 0.0, 1.0))
-    context.clear_depth_stencil_view(depth_stencil, "D3D11_CLEAR_DEPTH|D3D11_CLEAR_STENCIL", 1.0, 0)
-    mapped = context.map(cbuffer0, 0, "D3D11_MAP_WRITE_DISCARD", 0)
-    mapped.as_array(np.float32)[0] = time0 / 60.0
-    context.unmap(cbuffer0, 0)
-    context.vs_set_constant_buffers(0, 1, [cbuffer0])
-    context.ia_set_vertex_buffers(0, 1, [vbuffer], [rectangle.itemsize * 8], [0])
-    context.ia_set_index_buffer(ibuffer, "DXGI_FORMAT_R32_UINT", 0)
-    context.ia_set_primitive_topology("D3D11_PRIMITIVE_TOPOLOGY_TRIANGLESTRIP")
-    context.ia_set_input_layout(layout)
-    context.vs_set_shader(vs)
-    context.ps_set_shader(ps)
-    context.draw_indexed(4, 0, 0)
-    return {"texture": rgba8(back_buffer)}
+    frame = lesson.helper("example4").create(lesson, width, height)
+    # 2.9: the texture-sampling pixel shader (Texture2D at t0, SamplerState at s0), the sampler
+    # and the texture (the vertex colours the time animates are not used by this pixel shader)
+    ps = frame.device.create_pixel_shader(hlslpy.compile(lesson.listing("ch2_09_ps_texture"), profile="ps_5_0"))
+    frame.stone_texture()
+    return {"texture": frame.draw(ps, time)}
