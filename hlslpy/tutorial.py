@@ -157,8 +157,8 @@ class Lesson:
             base_path = self.fixed_listing(base) if base.endswith(".fixed.hlsl") else self.listing(base)
             base_text = base_path.read_text(encoding="utf-8")
         where = f"{self.variants_path.relative_to(ROOT.parent)}: variant {name!r}"
-        text = apply_edits(base_text, spec.get("edits", []), where=where,
-                           base=base_path.relative_to(ROOT.parent), listing=self.listing)
+        text = apply_edits(base_text, spec.get("edits", []), where=where, base=base_path.relative_to(ROOT.parent),
+                           listing=lambda n: self.fixed_listing(n) if n.endswith(".fixed.hlsl") else self.listing(n))
         why = spec.get("why", "")
         return Variant(name, (self.folder / name).relative_to(ROOT.parent), base_path, text,
                        " ".join(why) if isinstance(why, list) else str(why))
@@ -221,7 +221,7 @@ def _read_variants(path: Path) -> dict[str, dict[str, Any]]:
     return data
 
 
-_EDIT_KINDS = ("replace", "insert_before", "insert_after", "delete")
+_EDIT_KINDS = ("replace", "insert_before", "insert_after", "delete", "replace_lines")
 
 
 def apply_edits(text: str, edits: list[dict[str, Any]], *, where: str, base: Path | str,
@@ -234,7 +234,11 @@ def apply_edits(text: str, edits: list[dict[str, Any]], *, where: str, base: Pat
       unless ``new`` has line breaks);
     * ``"insert_before"`` / ``"insert_after"``: a list of lines, or ``{"listing": ID, "lines":
       [first, last]}`` - those lines of another book listing, verbatim;
-    * ``"delete": true`` - the anchor's line goes.
+    * ``"delete": true`` - the anchor's line goes;
+    * ``"replace_lines"`` (lines as for ``insert_*``) with ``"until": TEXT`` - the anchor's line and
+      the lines after it, up to the first one holding TEXT (which stays), are replaced.
+
+    ``{"listing": ID, ...}`` may also name a corrected copy (``*.fixed.hlsl``).
 
     Errors name the variant, the edit's number and what the listing holds instead."""
     lines = text.split("\n")
@@ -254,6 +258,12 @@ def apply_edits(text: str, edits: list[dict[str, Any]], *, where: str, base: Pat
             lines[i:i + 1] = lines[i].replace(anchor, str(value)).split("\n")
         elif kind == "delete":
             del lines[i]
+        elif kind == "replace_lines":
+            until = edit.get("until")
+            end = next((k for k in range(i + 1, len(lines)) if isinstance(until, str) and until in lines[k]), None)
+            if end is None:
+                raise TutorialError(f"{here}: 'until' {until!r} stands on no line after the anchor {anchor!r} in {base}")
+            lines[i:end] = _edit_lines(value, here, listing)
         else:
             new = _edit_lines(value, here, listing)
             lines[i + (kind == "insert_after"):i + (kind == "insert_after")] = new

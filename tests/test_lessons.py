@@ -127,6 +127,12 @@ def test_variant_edits_keep_the_listings_line_numbers_and_fail_on_a_bad_anchor()
     text = tut.apply_edits("a\nb", [{"at": "b", "insert_before": {"listing": "ch2_06_ps_color", "lines": [1, 1]}}],
                            where="x", base="b.hlsl", listing=tut.lesson("2.6").listing)
     assert text.split("\n")[1].startswith("// Source:")
+    block = tut.apply_edits("a\nb\nc\nd", [{"at": "b", "until": "d", "replace_lines": ["x"]}], where="x", base="b.hlsl")
+    assert block == "a\nx\nd"
+    with pytest.raises(tut.TutorialError, match=r"'until' 'zz' stands on no line"):
+        tut.apply_edits("a\nb", [{"at": "a", "until": "zz", "replace_lines": []}], where="x", base="b.hlsl")
+    vs = tut.lesson("3.8").variant("ch3_08_vs_normalmap_structs.lesson.hlsl").text
+    assert "float3 tangent: TANGENT;" in vs and vs.count("struct INPUT") == 1      # Appendix 2's structs replaced
 
 
 def test_phong_as_printed_has_no_highlight_on_the_lit_side():

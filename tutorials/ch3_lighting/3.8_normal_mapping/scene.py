@@ -7,7 +7,7 @@ hlslpy's Device/DeviceContext (the C++ method names in snake_case, same argument
 objects are drawn into two square viewports, each a frame of Example9's camera.  The shaders
 are Appendix 2's vertex shader with the structs of Sect. 3.8
 (``ch3_08_vs_normalmap_structs.lesson.hlsl``) and Appendix 3's pixel shader with the corrected
-normal-map fragment (``ch3_08_ps_normalmap.lesson.hlsl``; compiled with FLAT it ignores the
+normal-map fragment (``ch3_08_ps_normalmap.lesson.hlsl``, both in ``variants.json``; compiled with FLAT it ignores the
 map).  The stone texture and its normal map (Fig. 3.20) are ``hlslpy.assets.stone`` and
 ``stone_normal_map``; tangents and binormals come from Appendix 5's CalculateTBN below.
 """
@@ -122,8 +122,8 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     objects = [buffers(sphere_vertices, sphere_indices), buffers(wall_vertices, wall_indices)]
 
     # 3.8: the vertex shader and the layout with desc[2] = TANGENT and desc[3] = BINORMAL
-    vs = device.create_vertex_shader(hlslpy.compile(HERE / "ch3_08_vs_normalmap_structs.lesson.hlsl",
-                                                    profile="vs_5_0"))
+    vs = device.create_vertex_shader(lesson.compile_variant("ch3_08_vs_normalmap_structs.lesson.hlsl",
+                                                            profile="vs_5_0"))
     layout = device.create_input_layout([
         InputElementDesc("POSITION", 0, "DXGI_FORMAT_R32G32B32_FLOAT", 0, 0, "D3D11_INPUT_PER_VERTEX_DATA", 0),
         InputElementDesc("NORMAL", 0, "DXGI_FORMAT_R32G32B32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
@@ -138,9 +138,9 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
                          "D3D11_INPUT_PER_VERTEX_DATA", 0),
     ], vs)
     # the pixel shader with the normal map, and the same one compiled with FLAT (without it)
-    source = HERE / "ch3_08_ps_normalmap.lesson.hlsl"
-    ps_mapped = device.create_pixel_shader(hlslpy.compile(source, profile="ps_5_0"))
-    ps_flat = device.create_pixel_shader(hlslpy.compile(source, profile="ps_5_0", defines={"FLAT": "1"}))
+    source = "ch3_08_ps_normalmap.lesson.hlsl"
+    ps_mapped = device.create_pixel_shader(lesson.compile_variant(source, profile="ps_5_0"))
+    ps_flat = device.create_pixel_shader(lesson.compile_variant(source, profile="ps_5_0", defines={"FLAT": "1"}))
 
     # Fig. 3.20: the stone texture (t0) and its normal map (t1), each with its mip chain, and the
     # linear/wrap sampler of Sect. 2.9 in s0
