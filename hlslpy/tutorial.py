@@ -17,7 +17,7 @@ import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -325,6 +325,34 @@ def parse_size(text: str) -> tuple[int, int]:
     if not (8 <= w <= 8192 and 8 <= h <= 8192):
         raise TutorialError(f"--size {text!r}: width and height must be between 8 and 8192")
     return w, h
+
+
+class Window(NamedTuple):
+    device: Any
+    context: Any
+    back_buffer: Any
+    target: Any
+    depth_stencil: Any
+
+
+def create_window(width: int, height: int) -> Window:
+    """The window every example of the book starts with (D3D::Initialize, Sect. 2.2 / App. 1): the
+    device, an R8G8B8A8_UNORM back buffer and its render target view, a D24_UNORM_S8_UINT depth
+    buffer and its view, both bound (OMSetRenderTargets), and the full-window viewport."""
+    import hlslpy
+    from hlslpy.pipeline.clip import Viewport
+    from hlslpy.pipeline.resources import Texture2DDesc
+
+    device, context = hlslpy.create_device()
+    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
+                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
+    target = device.create_render_target_view(back_buffer)
+    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
+                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
+    depth_stencil = device.create_depth_stencil_view(depth)
+    context.om_set_render_targets([target], depth_stencil)
+    context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
+    return Window(device, context, back_buffer, target, depth_stencil)
 
 
 def save_png(img: np.ndarray, path: Path) -> None:

@@ -15,11 +15,10 @@ import numpy as np
 
 import hlslpy
 from hlslpy import assets
-from hlslpy.pipeline.clip import Viewport
 from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture2DDesc
+from hlslpy.pipeline.resources import BufferDesc, SubresourceData
 from hlslpy.pipeline.states import FLT_MAX, DepthStencilDesc, RasterizerDesc, SamplerDesc
-from hlslpy.tutorial import rgba8
+from hlslpy.tutorial import create_window, rgba8
 
 
 @dataclass
@@ -38,20 +37,7 @@ class Frame:
 
     def stone_texture(self) -> None:
         """Sect. 2.9's sampler in s0 and texture in t0 (the author's Brick_D.dds; a stone wall here)."""
-        device, context = self.device, self.context
-        # 2.9: the sampler state - trilinear filtering, WRAP outside [0, 1]
-        sampler_state = device.create_sampler_state(SamplerDesc(
-            filter="D3D11_FILTER_MIN_MAG_MIP_LINEAR", address_u="D3D11_TEXTURE_ADDRESS_WRAP",
-            address_v="D3D11_TEXTURE_ADDRESS_WRAP", address_w="D3D11_TEXTURE_ADDRESS_WRAP",
-            mip_lod_bias=0.0, max_anisotropy=1, comparison_func="D3D11_COMPARISON_ALWAYS",
-            border_color=(0.0, 0.0, 0.0, 0.0), min_lod=0.0, max_lod=FLT_MAX))
-        context.ps_set_samplers(0, 1, [sampler_state])
-
-        # 2.9: the texture - LoadFromDDSFile + CreateShaderResourceView; here a generated stone
-        # wall (Texture.from_image builds the texture with its full mip chain, as a DDS file has it)
-        texture = hlslpy.Texture.from_image(assets.stone(256), format="DXGI_FORMAT_R8G8B8A8_UNORM")
-        texture_view = device.create_shader_resource_view(texture)
-        context.ps_set_shader_resources(0, 1, [texture_view])
+        bind_stone_texture(self.device, self.context)
 
     def draw(self, ps: Any, time: float) -> np.ndarray:
         """Clear; Map/Unmap the time (temp[0].x = time0/60.0f, the frame counter of Example4 at 60
@@ -75,18 +61,27 @@ class Frame:
         return rgba8(self.back_buffer)
 
 
+def bind_stone_texture(device, context) -> None:
+    """Sect. 2.9's sampler in s0 and texture in t0 (the author's Brick_D.dds; a stone wall here)."""
+    # 2.9: the sampler state - trilinear filtering, WRAP outside [0, 1]
+    sampler_state = device.create_sampler_state(SamplerDesc(
+        filter="D3D11_FILTER_MIN_MAG_MIP_LINEAR", address_u="D3D11_TEXTURE_ADDRESS_WRAP",
+        address_v="D3D11_TEXTURE_ADDRESS_WRAP", address_w="D3D11_TEXTURE_ADDRESS_WRAP",
+        mip_lod_bias=0.0, max_anisotropy=1, comparison_func="D3D11_COMPARISON_ALWAYS",
+        border_color=(0.0, 0.0, 0.0, 0.0), min_lod=0.0, max_lod=FLT_MAX))
+    context.ps_set_samplers(0, 1, [sampler_state])
+
+    # 2.9: the texture - LoadFromDDSFile + CreateShaderResourceView; here a generated stone
+    # wall (Texture.from_image builds the texture with its full mip chain, as a DDS file has it)
+    texture = hlslpy.Texture.from_image(assets.stone(256), format="DXGI_FORMAT_R8G8B8A8_UNORM")
+    texture_view = device.create_shader_resource_view(texture)
+    context.ps_set_shader_resources(0, 1, [texture_view])
+
+
 def create(lesson, width: int, height: int) -> Frame:
     """Example4's frame up to the pixel shader."""
     # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM) and its render target view
-    device, context = hlslpy.create_device()
-    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
-                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
-    target = device.create_render_target_view(back_buffer)
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
-                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
-    depth_stencil = device.create_depth_stencil_view(depth)
-    context.om_set_render_targets([target], depth_stencil)
-    context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
+    device, context, back_buffer, target, depth_stencil = create_window(width, height)
 
     # 2.9: struct VERTEX { XMFLOAT2 pos; XMFLOAT4 color; XMFLOAT2 tex; }, the author's Example4
     # rectangle: tex (0, 0) at the top-left corner, (1, 1) at the bottom-right one

@@ -22,7 +22,7 @@ from hlslpy.pipeline.clip import Viewport
 from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
 from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture2DDesc
 from hlslpy.pipeline.states import FLT_MAX, DepthStencilDesc, RasterizerDesc, SamplerDesc
-from hlslpy.tutorial import rgba8
+from hlslpy.tutorial import create_window, rgba8
 
 # 3.1: the constant buffer CBUFFER0 as the C++ fills it - time0, the two matrices, struct LIGHT
 # {color, position, direction, parametrs} and the camera position: 14 XMFLOAT4, 224 bytes
@@ -119,14 +119,7 @@ def create(lesson, width: int, height: int, *, time: float = 0.0,
     ``aspect`` is the projection's AspectRatio: Example9's 1.0f for square panels, the window's
     width/height for a scene drawn over the whole window."""
     # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM) and the depth buffer
-    device, context = hlslpy.create_device()
-    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
-                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
-    target = device.create_render_target_view(back_buffer)
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
-                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
-    depth_stencil = device.create_depth_stencil_view(depth)
-    context.om_set_render_targets([target], depth_stencil)
+    device, context, back_buffer, target, depth_stencil = create_window(width, height)
 
     # 3.1: struct VERTEX { XMFLOAT3 pos; XMFLOAT3 normal; XMFLOAT4 color; XMFLOAT2 tex; } (48 bytes)
     # for the sphere of Figs. 1.1/1.4: 1600 triangles, 861 vertices, the author's CreateSphere

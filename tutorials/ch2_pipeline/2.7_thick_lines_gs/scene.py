@@ -12,24 +12,15 @@ from __future__ import annotations
 import numpy as np
 
 import hlslpy
-from hlslpy.pipeline.clip import Viewport
 from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture2DDesc
+from hlslpy.pipeline.resources import BufferDesc, SubresourceData
 from hlslpy.pipeline.states import DepthStencilDesc, RasterizerDesc
-from hlslpy.tutorial import rgba8
+from hlslpy.tutorial import create_window, rgba8
 
 
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
     # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM) and its render target view
-    device, context = hlslpy.create_device()
-    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
-                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
-    target = device.create_render_target_view(back_buffer)
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
-                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
-    depth_stencil = device.create_depth_stencil_view(depth)
-    context.om_set_render_targets([target], depth_stencil)
-    context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
+    device, context, back_buffer, target, depth_stencil = create_window(width, height)
 
     # 2.7: struct VERTEX { XMFLOAT2 pos; XMFLOAT4 color; FLOAT size; } - the vertex carries the
     # line thickness (the author's centred triangle of Example2, thickness 0.005)

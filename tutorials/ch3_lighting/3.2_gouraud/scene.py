@@ -16,9 +16,9 @@ from hlslpy import assets
 from hlslpy import xmath as xm
 from hlslpy.pipeline.clip import Viewport
 from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture2DDesc
+from hlslpy.pipeline.resources import BufferDesc, SubresourceData
 from hlslpy.pipeline.states import DepthStencilDesc, RasterizerDesc
-from hlslpy.tutorial import rgba8
+from hlslpy.tutorial import create_window, rgba8
 
 # 3.1: the constant buffer CBUFFER0 as the C++ fills it - time0, the two matrices, struct LIGHT
 # {color, position, direction, parametrs} and the camera position: 14 XMFLOAT4, 224 bytes
@@ -29,14 +29,7 @@ CBUFFER0 = np.dtype([("time0", "<f4", 4), ("vpmatrix", "<f4", (4, 4)), ("wmatrix
 
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
     # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM), the depth buffer, the viewport
-    device, context = hlslpy.create_device()
-    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
-                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
-    target = device.create_render_target_view(back_buffer)
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
-                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
-    depth_stencil = device.create_depth_stencil_view(depth)
-    context.om_set_render_targets([target], depth_stencil)
+    device, context, back_buffer, target, depth_stencil = create_window(width, height)
     # the viewport: the window's centred square, because the projection's AspectRatio is 1.0f
     # as the book prints it (a 4:3 viewport would stretch the sphere by 4/3 horizontally)
     size = min(width, height)

@@ -19,14 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
-import hlslpy
 from hlslpy import assets
 from hlslpy import xmath as xm
-from hlslpy.pipeline.clip import Viewport
 from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture, Texture2DDesc
+from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture
 from hlslpy.pipeline.states import FLT_MAX, DepthStencilDesc, RasterizerDesc, SamplerDesc
-from hlslpy.tutorial import rgba8
+from hlslpy.tutorial import create_window, rgba8
 
 HERE = Path(__file__).resolve().parent
 SECTIONS = (0.0, 8.0, 16.0)            # where each 8-unit section starts along z; its light at z + 4
@@ -42,15 +40,7 @@ CBUFFER0 = np.dtype([("time0", "<f4", 4), ("vpmatrix", "<f4", (4, 4)), ("wmatrix
 
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
     # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM), the depth buffer, the viewport
-    device, context = hlslpy.create_device()
-    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
-                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
-    target = device.create_render_target_view(back_buffer)
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
-                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
-    depth_stencil = device.create_depth_stencil_view(depth)
-    context.om_set_render_targets([target], depth_stencil)
-    context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
+    device, context, back_buffer, target, depth_stencil = create_window(width, height)
 
     # 3.1: struct VERTEX { XMFLOAT3 pos; XMFLOAT3 normal; XMFLOAT4 color; XMFLOAT2 tex; } (48 bytes)
     # for a corridor section: 8 long, 3 wide, 2.5 high, normals inwards, a texture repeat per unit

@@ -18,14 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
-import hlslpy
 from hlslpy import assets
 from hlslpy import xmath as xm
 from hlslpy.pipeline.clip import Viewport
 from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture, Texture2DDesc
+from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture
 from hlslpy.pipeline.states import FLT_MAX, DepthStencilDesc, RasterizerDesc, SamplerDesc
-from hlslpy.tutorial import rgba8
+from hlslpy.tutorial import create_window, rgba8
 
 HERE = Path(__file__).resolve().parent
 
@@ -78,14 +77,7 @@ def store_tbn(vertices: np.ndarray, indices: np.ndarray, *, store_normal: bool) 
 
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
     # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM) and the depth buffer
-    device, context = hlslpy.create_device()
-    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
-                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
-    target = device.create_render_target_view(back_buffer)
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
-                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
-    depth_stencil = device.create_depth_stencil_view(depth)
-    context.om_set_render_targets([target], depth_stencil)
+    device, context, back_buffer, target, depth_stencil = create_window(width, height)
     # two square viewports side by side: the sphere on the left, the wall on the right
     size = min(width // 2, height)
     x0, y0 = (width - 2 * size) // 2, (height - size) // 2

@@ -16,11 +16,10 @@ import numpy as np
 import hlslpy
 from hlslpy import assets
 from hlslpy import xmath as xm
-from hlslpy.pipeline.clip import Viewport
 from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture2DDesc
+from hlslpy.pipeline.resources import BufferDesc, SubresourceData
 from hlslpy.pipeline.states import DepthStencilDesc, RasterizerDesc
-from hlslpy.tutorial import rgba8
+from hlslpy.tutorial import create_window, rgba8
 
 # App. 4: cbuffer Cbuffer : register(b0) { float4 resolution; float4x4 inv_veiw_proj; } - 80 bytes
 CBUFFER = np.dtype([("resolution", "<f4", 4), ("inv_veiw_proj", "<f4", (4, 4))])
@@ -28,15 +27,7 @@ CBUFFER = np.dtype([("resolution", "<f4", 4), ("inv_veiw_proj", "<f4", (4, 4))])
 
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
     # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM), the depth buffer, the viewport
-    device, context = hlslpy.create_device()
-    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
-                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
-    target = device.create_render_target_view(back_buffer)
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
-                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
-    depth_stencil = device.create_depth_stencil_view(depth)
-    context.om_set_render_targets([target], depth_stencil)
-    context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
+    device, context, back_buffer, target, depth_stencil = create_window(width, height)
 
     # 2.10: the MVP vertex shader and its layout, struct VERTEX { XMFLOAT3 pos; XMFLOAT4 color;
     # XMFLOAT2 tex; }; App. 4: the corrected pixel shader
