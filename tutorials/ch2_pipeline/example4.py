@@ -61,15 +61,19 @@ class Frame:
         return rgba8(self.back_buffer)
 
 
-def bind_stone_texture(device, context) -> None:
-    """Sect. 2.9's sampler in s0 and texture in t0 (the author's Brick_D.dds; a stone wall here)."""
-    # 2.9: the sampler state - trilinear filtering, WRAP outside [0, 1]
+def bind_sampler(device, context) -> None:
+    """2.9: the sampler state in s0 - trilinear filtering, WRAP outside [0, 1]."""
     sampler_state = device.create_sampler_state(SamplerDesc(
         filter="D3D11_FILTER_MIN_MAG_MIP_LINEAR", address_u="D3D11_TEXTURE_ADDRESS_WRAP",
         address_v="D3D11_TEXTURE_ADDRESS_WRAP", address_w="D3D11_TEXTURE_ADDRESS_WRAP",
         mip_lod_bias=0.0, max_anisotropy=1, comparison_func="D3D11_COMPARISON_ALWAYS",
         border_color=(0.0, 0.0, 0.0, 0.0), min_lod=0.0, max_lod=FLT_MAX))
     context.ps_set_samplers(0, 1, [sampler_state])
+
+
+def bind_stone_texture(device, context) -> None:
+    """Sect. 2.9's sampler in s0 and texture in t0 (the author's Brick_D.dds; a stone wall here)."""
+    bind_sampler(device, context)
 
     # 2.9: the texture - LoadFromDDSFile + CreateShaderResourceView; here a generated stone
     # wall (Texture.from_image builds the texture with its full mip chain, as a DDS file has it)

@@ -46,6 +46,21 @@ class Frame:
     ibuffer: Any
     layout: Any
     vs: Any
+    cbuffer0: Any = None
+    view_project: Any = None
+    time0: float = 0.0
+
+    def update_world(self, world: Any) -> None:
+        """Map/Unmap CBUFFER0: the time, view_project and the world matrix, copied as XMStoreFloat4x4
+        stores them, without XMMatrixTranspose (HLSL reads them column_major, i.e. transposed,
+        which is why the shader writes mul(M, v)); VSSetConstantBuffers(0, 1, &CBuffer0)."""
+        mapped = self.context.map(self.cbuffer0, 0, "D3D11_MAP_WRITE_DISCARD", 0)
+        temp = mapped.as_array(np.float32)                         # (XMFLOAT4*)mappedResource.pData
+        temp[0] = self.time0 / 60.0                                # temp[0].x: the time
+        temp[4:20] = self.view_project.ravel()                     # temp[1..4]: view_project
+        temp[20:36] = XMStoreFloat4x4(world).ravel()               # temp[5..8]: world
+        self.context.unmap(self.cbuffer0, 0)
+        self.context.vs_set_constant_buffers(0, 1, [self.cbuffer0])
 
     def draw(self, ps: Any) -> np.ndarray:
         """The frame: clear the target and the depth buffer (to 1.0), a triangle list of 36 indices."""
@@ -62,8 +77,10 @@ class Frame:
         return rgba8(self.back_buffer)
 
 
-def create(lesson, width: int, height: int, *, time: float = 0.0) -> Frame:
-    """Example5's frame at ``time`` up to the pixel shader, CBUFFER0 filled and bound."""
+def create(lesson, width: int, height: int, *, time: float = 0.0, extra: Any = None) -> Frame:
+    """Example5's frame at ``time`` up to the pixel shader, CBUFFER0 filled with the cube's world
+    matrix and bound.  ``extra``: a mesh whose vertices and indices follow the cube's in the same
+    buffers (2.11's semi-transparent quad; its indices start at 36)."""
     # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM), the depth buffer and their views
     device, context, back_buffer, target, depth_stencil = create_window(width, height)
 
@@ -90,6 +107,11 @@ def create(lesson, width: int, height: int, *, time: float = 0.0) -> Frame:
     cube = assets.cube(book_indices=True)
     triangle = cube.interleaved(elements)                          # VERTEX Triangle[24]
     indices = cube.indices                                         # unsigned long Indices[36]
+    vertex_count = cube.vertex_count
+    if extra is not None:                                          # 2.11: VERTEX Triangle[28], Indices[40]
+        triangle += extra.interleaved(elements)
+        indices = np.concatenate([cube.indices, extra.indices + cube.vertex_count]).astype(np.uint32)
+        vertex_count += extra.vertex_count
     vbuffer = device.create_buffer(
         BufferDesc(byte_width=len(triangle), usage="D3D11_USAGE_DYNAMIC", bind_flags="D3D11_BIND_VERTEX_BUFFER",
                    cpu_access_flags="D3D11_CPU_ACCESS_WRITE", misc_flags=0, structure_byte_stride=0),
@@ -122,14 +144,7 @@ def create(lesson, width: int, height: int, *, time: float = 0.0) -> Frame:
     wz = XMMatrixRotationZ(time0 / 60.0 * XM_PIDIV4 / 3.0)
     world = XMMatrixMultiply(wy, wx)
     world = XMMatrixMultiply(world, wz)
-    # Map/Unmap: the matrices are copied as XMStoreFloat4x4 stores them, without XMMatrixTranspose
-    # (HLSL reads them column_major, i.e. transposed, which is why the shader writes mul(M, v))
-    mapped = context.map(cbuffer0, 0, "D3D11_MAP_WRITE_DISCARD", 0)
-    temp = mapped.as_array(np.float32)                             # (XMFLOAT4*)mappedResource.pData
-    temp[0] = time0 / 60.0                                         # temp[0].x: the time
-    temp[4:20] = view_project.ravel()                              # temp[1..4]: view_project
-    temp[20:36] = XMStoreFloat4x4(world).ravel()                   # temp[5..8]: world
-    context.unmap(cbuffer0, 0)
-    context.vs_set_constant_buffers(0, 1, [cbuffer0])
-    return Frame(device, context, back_buffer, target, depth_stencil, vbuffer, len(triangle) // cube.vertex_count,
-                 ibuffer, layout, vs)
+    frame = Frame(device, context, back_buffer, target, depth_stencil, vbuffer, len(triangle) // vertex_count,
+                  ibuffer, layout, vs, cbuffer0, view_project, time0)
+    frame.update_world(world)
+    return frame
