@@ -13,17 +13,19 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent / "tutorials"
 LISTINGS = ROOT / "book" / "listings"
 
-#: the size golden images are rendered at (small, so the suite stays fast)
+#: the size golden images are rendered at (small, so the suite stays fast); a lesson whose
+#: picture has details thinner than a pixel there names a larger ``golden_size`` in lessons.json
 GOLDEN_SIZE = (160, 120)
 
 
@@ -44,6 +46,7 @@ class Lesson:
     figures: list[str] = field(default_factory=list)
     animated: bool = False
     visible: str = ""
+    golden_size: tuple[int, int] = GOLDEN_SIZE
 
     def listing(self, name: str) -> Path:
         """A book listing by catalog id or file name (tutorials/book/listings, unchanged)."""
@@ -96,6 +99,78 @@ class Lesson:
             out.append(f"-> this lesson uses the corrected copy {fixed}")
         return out
 
+    def helper(self, name: str) -> Any:
+        """A chapter's helper module (``<chapter folder>/<name>.py``: set-up several lessons of the
+        chapter share, e.g. the G-buffer pass of Chapter 4), loaded once per process."""
+        path = self.folder.parent / f"{name}.py"
+        key = f"hlslpy_chapter{self.chapter}_{name}"
+        if key not in _HELPERS:
+            if not path.is_file():
+                raise TutorialError(f"lesson {self.id}: no helper module {path}")
+            spec = importlib.util.spec_from_file_location(key, path)
+            assert spec is not None and spec.loader is not None
+            mod = importlib.util.module_from_spec(spec)
+            sys.modules[key] = mod                     # dataclasses look their module up there
+            try:
+                spec.loader.exec_module(mod)
+            except BaseException:
+                del sys.modules[key]
+                raise
+            _HELPERS[key] = mod
+        return _HELPERS[key]
+
+    def scene_module(self) -> Any:
+        """The lesson's ``scene.py`` as a fresh module (another lesson may reuse its passes)."""
+        if not self.has_scene:
+            raise TutorialError(f"lesson {self.id} ({self.title}) has no scene script yet ({self.scene_path})")
+        spec = importlib.util.spec_from_file_location(f"hlslpy_lesson_{self.id.replace('.', '_')}", self.scene_path)
+        assert spec is not None and spec.loader is not None
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        return mod
+
+    @property
+    def variants_path(self) -> Path:
+        return self.folder / "variants.json"
+
+    def variant_names(self) -> list[str]:
+        """The lesson's variants of book listings (``variants.json``), in the file's order."""
+        if not self.variants_path.is_file():
+            return []
+        return list(_read_variants(self.variants_path))
+
+    def variant(self, name: str) -> Variant:
+        """A book listing with the lesson's recorded edits applied (see :func:`apply_edits`):
+        the listing's text stays in one place, the lesson keeps only what it changes.  ``base`` is
+        a catalog id, a corrected copy (``*.fixed.hlsl``) or ``LESSON:VARIANT``, another lesson's
+        variant as it runs."""
+        specs = _read_variants(self.variants_path) if self.variants_path.is_file() else {}
+        if name not in specs:
+            raise TutorialError(f"lesson {self.id}: no variant {name!r} in {self.variants_path}"
+                                + (f"; it has {', '.join(specs)}" if specs else ""))
+        spec = specs[name]
+        base = str(spec.get("base", ""))
+        if ":" in base:                                # "4.2:NAME": another lesson's variant, as it runs
+            other = lesson(base.split(":", 1)[0]).variant(base.split(":", 1)[1])
+            base_path, base_text = ROOT.parent / other.path, other.text
+        else:
+            base_path = self.fixed_listing(base) if base.endswith(".fixed.hlsl") else self.listing(base)
+            base_text = base_path.read_text(encoding="utf-8")
+        where = f"{self.variants_path.relative_to(ROOT.parent)}: variant {name!r}"
+        text = apply_edits(base_text, spec.get("edits", []), where=where, base=base_path.relative_to(ROOT.parent),
+                           listing=lambda n: self.fixed_listing(n) if n.endswith(".fixed.hlsl") else self.listing(n))
+        why = spec.get("why", "")
+        return Variant(name, (self.folder / name).relative_to(ROOT.parent), base_path, text,
+                       " ".join(why) if isinstance(why, list) else str(why))
+
+    def compile_variant(self, name: str, **options: Any) -> Any:
+        """Compile a variant under its own name (diagnostics and traces show the edited text's
+        lines as ``<lesson folder>/<name>``)."""
+        from .shader import compile as compile_shader
+
+        v = self.variant(name)
+        return compile_shader(v.text, filename=str(v.path), **options)
+
     @property
     def text_path(self) -> Path:
         return self.folder / "lesson.md"
@@ -121,13 +196,95 @@ class Lesson:
         return out
 
 
+_HELPERS: dict[str, Any] = {}
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A book listing as a lesson runs it: ``text`` is ``base`` with the recorded edits applied;
+    ``path`` is the name it compiles under (relative to the repository)."""
+
+    name: str
+    path: Path
+    base: Path
+    text: str
+    why: str
+
+
+def _read_variants(path: Path) -> dict[str, dict[str, Any]]:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as e:
+        raise TutorialError(f"{path}({e.lineno},{e.colno}): {e.msg}") from None
+    if not isinstance(data, dict):
+        raise TutorialError(f"{path}: expected an object {{variant name: {{base, why, edits}}}}")
+    return data
+
+
+_EDIT_KINDS = ("replace", "insert_before", "insert_after", "delete", "replace_lines")
+
+
+def apply_edits(text: str, edits: list[dict[str, Any]], *, where: str, base: Path | str,
+                listing: Callable[[str], Path] | None = None) -> str:
+    """Apply a lesson's edits to a listing, in order.  Each edit names an ``at`` anchor: text
+    that must stand on exactly one line of the listing as edited so far (so an edit cannot
+    silently land somewhere else when the text around it changes), and one action:
+
+    * ``"replace": "new"`` - the anchor's text on its line becomes ``new`` (the line count is kept
+      unless ``new`` has line breaks);
+    * ``"insert_before"`` / ``"insert_after"``: a list of lines, or ``{"listing": ID, "lines":
+      [first, last]}`` - those lines of another book listing, verbatim;
+    * ``"delete": true`` - the anchor's line goes;
+    * ``"replace_lines"`` (lines as for ``insert_*``) with ``"until": TEXT`` - the anchor's line and
+      the lines after it, up to the first one holding TEXT (which stays), are replaced.
+
+    ``{"listing": ID, ...}`` may also name a corrected copy (``*.fixed.hlsl``).
+
+    Errors name the variant, the edit's number and what the listing holds instead."""
+    lines = text.split("\n")
+    for k, edit in enumerate(edits, 1):
+        here = f"{where}: edit {k}"
+        anchor = edit.get("at")
+        kinds = [kind for kind in _EDIT_KINDS if kind in edit]
+        if not isinstance(anchor, str) or not anchor or len(kinds) != 1:
+            raise TutorialError(f"{here}: expected {{\"at\": ANCHOR, and one of {', '.join(_EDIT_KINDS)}}}")
+        hits = [i for i, line in enumerate(lines) if anchor in line]
+        if len(hits) != 1:
+            found = "is not" if not hits else f"stands on lines {', '.join(str(i + 1) for i in hits)} of"
+            raise TutorialError(f"{here}: the anchor {anchor!r} {found} {base} (as edited so far); an anchor "
+                                "must name exactly one line - quote more of it")
+        i, kind, value = hits[0], kinds[0], edit[kinds[0]]
+        if kind == "replace":
+            lines[i:i + 1] = lines[i].replace(anchor, str(value)).split("\n")
+        elif kind == "delete":
+            del lines[i]
+        elif kind == "replace_lines":
+            until = edit.get("until")
+            end = next((k for k in range(i + 1, len(lines)) if isinstance(until, str) and until in lines[k]), None)
+            if end is None:
+                raise TutorialError(f"{here}: 'until' {until!r} stands on no line after the anchor {anchor!r} in {base}")
+            lines[i:end] = _edit_lines(value, here, listing)
+        else:
+            new = _edit_lines(value, here, listing)
+            lines[i + (kind == "insert_after"):i + (kind == "insert_after")] = new
+    return "\n".join(lines)
+
+
+def _edit_lines(value: Any, where: str, listing: Callable[[str], Path] | None) -> list[str]:
+    if isinstance(value, list) and all(isinstance(v, str) for v in value):
+        return list(value)
+    if isinstance(value, dict) and listing is not None and "listing" in value:
+        src = listing(str(value["listing"])).read_text(encoding="utf-8").split("\n")
+        first, last = (int(n) for n in value.get("lines", (1, len(src))))
+        if not 1 <= first <= last <= len(src):
+            raise TutorialError(f"{where}: lines {first}-{last} of {value['listing']}: it has {len(src)} lines")
+        return src[first - 1:last]
+    raise TutorialError(f"{where}: the lines to insert must be a list of strings or "
+                        "{\"listing\": ID, \"lines\": [FIRST, LAST]}")
+
+
 def _scene_function(lesson: Lesson) -> Callable[..., dict[str, Any]]:
-    if not lesson.has_scene:
-        raise TutorialError(f"lesson {lesson.id} ({lesson.title}) has no scene script yet ({lesson.scene_path})")
-    spec = importlib.util.spec_from_file_location(f"hlslpy_lesson_{lesson.id.replace('.', '_')}", lesson.scene_path)
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = lesson.scene_module()
     fn = getattr(mod, "render", None)
     if not callable(fn):
         raise TutorialError(f"{lesson.scene_path} defines no render(lesson, *, width, height, time)")
@@ -141,7 +298,7 @@ def lessons() -> list[Lesson]:
     for d in data:
         out.append(Lesson(d["id"], int(d["chapter"]), d["title"], ROOT.parent / d["folder"], list(d["listings"]),
                           list(d.get("fixed", [])), list(d.get("figures", [])), bool(d.get("animated", False)),
-                          d.get("visible", "")))
+                          d.get("visible", ""), tuple(d.get("golden_size", GOLDEN_SIZE))))
     return out
 
 
@@ -170,11 +327,59 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
+class Window(NamedTuple):
+    device: Any
+    context: Any
+    back_buffer: Any
+    target: Any
+    depth_stencil: Any
+
+
+def create_window(width: int, height: int) -> Window:
+    """The window every example of the book starts with (D3D::Initialize, Sect. 2.2 / App. 1): the
+    device, an R8G8B8A8_UNORM back buffer and its render target view, a D24_UNORM_S8_UINT depth
+    buffer and its view, both bound (OMSetRenderTargets), and the full-window viewport."""
+    import hlslpy
+    from hlslpy.pipeline.clip import Viewport
+    from hlslpy.pipeline.resources import Texture2DDesc
+
+    device, context = hlslpy.create_device()
+    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
+                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
+    target = device.create_render_target_view(back_buffer)
+    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
+                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
+    depth_stencil = device.create_depth_stencil_view(depth)
+    context.om_set_render_targets([target], depth_stencil)
+    context.rs_set_viewports([Viewport(0, 0, width, height, 0.0, 1.0)])
+    return Window(device, context, back_buffer, target, depth_stencil)
+
+
 def save_png(img: np.ndarray, path: Path) -> None:
     from PIL import Image
 
     path.parent.mkdir(parents=True, exist_ok=True)
     Image.fromarray(img, "RGBA").save(path)
+
+
+def save_gif(frames: list[np.ndarray], path: Path, fps: float) -> None:
+    """An animated GIF of RGBA8 frames, looping forever.  One palette for the whole sequence
+    (median cut over all frames, Floyd-Steinberg dithering), so the bytes depend only on the
+    pixels and the colours do not flicker from frame to frame; GIF delays are in 10 ms units."""
+    from PIL import Image
+
+    if not frames:
+        raise TutorialError(f"{path}: no frames to write")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    rgb = [Image.fromarray(np.ascontiguousarray(f[..., :3]), "RGB") for f in frames]
+    strip = Image.new("RGB", (rgb[0].width, rgb[0].height * len(rgb)))
+    for k, im in enumerate(rgb):
+        strip.paste(im, (0, k * im.height))
+    palette = strip.quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    paletted = [im.quantize(palette=palette, dither=Image.Dither.FLOYDSTEINBERG) for im in rgb]
+    delay = max(2, round(100.0 / fps)) * 10
+    paletted[0].save(path, save_all=True, append_images=paletted[1:], duration=delay, loop=0,
+                     optimize=False, disposal=1)
 
 
 def rgba8(view_or_texture: Any) -> np.ndarray:

@@ -7,7 +7,7 @@ hlslpy's Device/DeviceContext (the C++ method names in snake_case, same argument
 objects are drawn into two square viewports, each a frame of Example9's camera.  The shaders
 are Appendix 2's vertex shader with the structs of Sect. 3.8
 (``ch3_08_vs_normalmap_structs.lesson.hlsl``) and Appendix 3's pixel shader with the corrected
-normal-map fragment (``ch3_08_ps_normalmap.lesson.hlsl``; compiled with FLAT it ignores the
+normal-map fragment (``ch3_08_ps_normalmap.lesson.hlsl``, both in ``variants.json``; compiled with FLAT it ignores the
 map).  The stone texture and its normal map (Fig. 3.20) are ``hlslpy.assets.stone`` and
 ``stone_normal_map``; tangents and binormals come from Appendix 5's CalculateTBN below.
 """
@@ -18,14 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
-import hlslpy
 from hlslpy import assets
 from hlslpy import xmath as xm
 from hlslpy.pipeline.clip import Viewport
 from hlslpy.pipeline.ia import APPEND_ALIGNED_ELEMENT, InputElementDesc
-from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture, Texture2DDesc
+from hlslpy.pipeline.resources import BufferDesc, SubresourceData, Texture
 from hlslpy.pipeline.states import FLT_MAX, DepthStencilDesc, RasterizerDesc, SamplerDesc
-from hlslpy.tutorial import rgba8
+from hlslpy.tutorial import create_window, rgba8
 
 HERE = Path(__file__).resolve().parent
 
@@ -78,14 +77,7 @@ def store_tbn(vertices: np.ndarray, indices: np.ndarray, *, store_normal: bool) 
 
 def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) -> dict[str, np.ndarray]:
     # 2.2 / App. 1: the device, the back buffer (R8G8B8A8_UNORM) and the depth buffer
-    device, context = hlslpy.create_device()
-    back_buffer = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_R8G8B8A8_UNORM",
-                                                        bind_flags="D3D11_BIND_RENDER_TARGET"))
-    target = device.create_render_target_view(back_buffer)
-    depth = device.create_texture2d(Texture2DDesc(width, height, 1, 1, "DXGI_FORMAT_D24_UNORM_S8_UINT",
-                                                  bind_flags="D3D11_BIND_DEPTH_STENCIL"))
-    depth_stencil = device.create_depth_stencil_view(depth)
-    context.om_set_render_targets([target], depth_stencil)
+    device, context, back_buffer, target, depth_stencil = create_window(width, height)
     # two square viewports side by side: the sphere on the left, the wall on the right
     size = min(width // 2, height)
     x0, y0 = (width - 2 * size) // 2, (height - size) // 2
@@ -122,8 +114,8 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
     objects = [buffers(sphere_vertices, sphere_indices), buffers(wall_vertices, wall_indices)]
 
     # 3.8: the vertex shader and the layout with desc[2] = TANGENT and desc[3] = BINORMAL
-    vs = device.create_vertex_shader(hlslpy.compile(HERE / "ch3_08_vs_normalmap_structs.lesson.hlsl",
-                                                    profile="vs_5_0"))
+    vs = device.create_vertex_shader(lesson.compile_variant("ch3_08_vs_normalmap_structs.lesson.hlsl",
+                                                            profile="vs_5_0"))
     layout = device.create_input_layout([
         InputElementDesc("POSITION", 0, "DXGI_FORMAT_R32G32B32_FLOAT", 0, 0, "D3D11_INPUT_PER_VERTEX_DATA", 0),
         InputElementDesc("NORMAL", 0, "DXGI_FORMAT_R32G32B32_FLOAT", 0, APPEND_ALIGNED_ELEMENT,
@@ -138,9 +130,9 @@ def render(lesson, *, width: int = 800, height: int = 600, time: float = 0.0) ->
                          "D3D11_INPUT_PER_VERTEX_DATA", 0),
     ], vs)
     # the pixel shader with the normal map, and the same one compiled with FLAT (without it)
-    source = HERE / "ch3_08_ps_normalmap.lesson.hlsl"
-    ps_mapped = device.create_pixel_shader(hlslpy.compile(source, profile="ps_5_0"))
-    ps_flat = device.create_pixel_shader(hlslpy.compile(source, profile="ps_5_0", defines={"FLAT": "1"}))
+    source = "ch3_08_ps_normalmap.lesson.hlsl"
+    ps_mapped = device.create_pixel_shader(lesson.compile_variant(source, profile="ps_5_0"))
+    ps_flat = device.create_pixel_shader(lesson.compile_variant(source, profile="ps_5_0", defines={"FLAT": "1"}))
 
     # Fig. 3.20: the stone texture (t0) and its normal map (t1), each with its mip chain, and the
     # linear/wrap sampler of Sect. 2.9 in s0
