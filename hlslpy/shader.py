@@ -103,7 +103,7 @@ class Shader:
             resources: dict[str, Any] | None = None, lanes: int | None = None, quads: bool = False,
             loop_limit: int | None = None, tracer: Any = None,
             cbuffer_data: dict[str, bytes] | None = None,
-            live: np.ndarray | None = None) -> dict[str, Any]:
+            live: np.ndarray | None = None, watch: np.ndarray | None = None) -> dict[str, Any]:
         """Run the entry point on arrays keyed by parameter, field or semantic name.
 
         Per-lane inputs have a leading lane axis; a value without it is the same for every
@@ -114,7 +114,9 @@ class Shader:
         ``cbuffer_data`` gives whole constant buffers as bytes by cbuffer name (what the
         pipeline binds); named ``constants`` are applied on top.  ``live`` (lanes,) bool marks
         the lanes that are real pixel-shader invocations; the others (helper lanes) run for
-        derivatives only and their UAV accesses have no effect (D3D11.3 16.12.2).
+        derivatives only and their UAV accesses have no effect (D3D11.3 16.12.2).  ``watch``
+        (lanes,) int64 is pixel history's fragment key per lane (-1: not watched); it follows
+        the lanes through chunks and compaction so UAV recorders can attribute accesses.
         """
 
         args, n, _ = entry_arguments(self.program, inputs or {})
@@ -131,10 +133,11 @@ class Shader:
                 sub = [_slice(a, r, lo, hi, n) for a, r in zip(args, ranks, strict=True)]
                 parts.append(self._run_once(mod, sub, hi - lo, quads, loop_limit, None, constants,
                                             resources, cbuffer_data,
-                                            None if live is None else live[lo:hi]))
+                                            None if live is None else live[lo:hi],
+                                            None if watch is None else watch[lo:hi]))
             return _concat(parts)
         return self._run_once(mod, args, n, quads, loop_limit, tracer, constants, resources, cbuffer_data,
-                              live)
+                              live, watch)
 
     def dispatch(self, groups_x: int, groups_y: int = 1, groups_z: int = 1, *,
                  constants: dict[str, Any] | None = None, resources: dict[str, Any] | None = None,
@@ -224,13 +227,14 @@ class Shader:
 
     def _run_once(self, mod: ShaderModule, args: list[Any], n: int, quads: bool, loop_limit: int | None,
                   tracer: Any, constants: Any, resources: Any, cbuffer_data: Any,
-                  live: np.ndarray | None = None) -> dict[str, Any]:
+                  live: np.ndarray | None = None, watch: np.ndarray | None = None) -> dict[str, Any]:
         from .runtime.core import Context
 
         if tracer is not None and hasattr(tracer, "bind"):
             tracer.bind(n)
         c = Context(n=n, quads=quads, loop_limit=loop_limit or self.loop_limit, spans=mod.spans, tracer=tracer,
-                    live=None if live is None else np.asarray(live, bool))
+                    live=None if live is None else np.asarray(live, bool),
+                    watch=None if watch is None else np.asarray(watch, np.int64))
         bind_globals(c, self.program, mod, constants, resources, cbuffer_data)
         res = mod.entry(c, None, *args)
         outs: list[Any] = []

@@ -16,6 +16,7 @@ from hlslpy.debug.history import pixel_history
 from hlslpy.debug.pixel import trace_pixel
 from hlslpy.pipeline.formats import Format, decode, encode
 from hlslpy.pipeline.output_merger import stencil_update
+from hlslpy.shader import Shader
 
 W, H = 64, 48
 
@@ -276,3 +277,226 @@ def test_history_until_an_event_matches_the_replay_up_to_it():
     for (oid, sl), texel in part.final().items():
         tex = r.objects[oid]
         assert tex.subresources[tex.subresource_index(0, sl)][y, x].tobytes() == texel.raw
+
+
+# --------------------------------------------------------------------------------------------
+# UAV accesses of the pixel's invocations
+
+
+def _oit_fill_fragments(ph):
+    """The fill pass's fragments at the pixel that reached the shader, in rasterization order."""
+    return [f for f in ph.fragments if f.uav]
+
+
+def test_4_5_oit_fill_accesses_per_fragment_form_the_pixels_linked_list():
+    """Appendix 9's fill at a pixel covered by the three squares: each invocation increments
+    the node counter, exchanges its node index into the head pointer at its pixel (getting the
+    previous fragment's node back) and stores the node there -- as the replayed buffer holds."""
+    cap, _ = _lesson("4.5")
+    x, y = W // 2, H // 2
+    ph = pixel_history(cap, x, y)
+    frags = _oit_fill_fragments(ph)
+    assert len(frags) == 3 and len({f.event for f in frags}) == 3       # one per square's draw
+    r = replay(cap)
+    nodes = heads = None
+    prev = 0xFFFFFFFF                                                 # ClearUnorderedAccessViewUint
+    counters = []
+    for f in frags:
+        assert [a.kind for a in f.uav] == ["IncrementCounter", "atomic", "store"]
+        inc, xchg, store = f.uav
+        assert (inc.view, xchg.view, store.view) == ("fragmentsList", "headBuffer", "fragmentsList")
+        assert inc.slot == store.slot == 2 and xchg.slot == 1           # uav_start_slot 1, u1/u2
+        counters.append(inc.returned)
+        # InterlockedExchange(headBuffer[upos], newHeadBufferValue, previosHeadBufferValue)
+        assert xchg.op == "Exchange" and xchg.texel == (x, y) and xchg.value == inc.returned
+        assert xchg.returned == xchg.before == prev and xchg.after == inc.returned
+        # fragmentsList[newHeadBufferValue] = node, node.next = the previous head
+        assert store.element == inc.returned and store.value["next"] == prev
+        nodes = r.objects[store.resource].data.view(np.uint32).reshape(-1, 3)
+        heads = r.objects[xchg.resource]
+        assert [int(v) for v in nodes[store.element]] == [store.value[k] for k in
+                                                          ("packedColor", "depthAndMatterial", "next")]
+        assert store.after == store.value and store.before == {"packedColor": 0, "depthAndMatterial": 0,
+                                                                "next": 0}
+        prev = inc.returned
+    # the counter hands out increasing values in rasterization order (other pixels' fragments
+    # take the values in between)
+    assert counters == sorted(counters) and len(set(counters)) == 3
+    # the list as the resolve pass walks it: head -> last fragment's node -> ... -> 0xffffffff
+    head = int(heads.subresources[0][y, x].view(np.uint32)[0])
+    walk = []
+    while head != 0xFFFFFFFF:
+        walk.append(head)
+        head = int(nodes[head][2])
+    assert walk == counters[::-1]
+    doc = json.loads(json.dumps(ph.to_json()))
+    jf = [f for e in doc["events"] for f in e["fragments"] if f["uav"]]
+    assert [a["kind"] for a in jf[1]["uav"]] == ["IncrementCounter", "atomic", "store"]
+    assert jf[1]["uav"][1]["texel"] == [x, y] and jf[1]["uav"][1]["returned"] == counters[0]
+    assert jf[1]["uav"][2]["value"]["next"] == counters[0]
+
+
+def test_uav_attribution_survives_65536_lane_chunks_and_compaction(monkeypatch):
+    """Shader.run re-splits pixel batches into chunks and compacts sparse regions; the accesses
+    found for the pixel are the same with tiny chunks and eager compaction."""
+    from hlslpy.runtime import core
+
+    cap, _ = _lesson("4.5")
+    x, y = W // 2 + 3, H // 2 - 2
+    want = [(f.event, f.primitive, [a.to_json() for a in f.uav]) for f in pixel_history(cap, x, y).fragments]
+    assert sum(len(u) for _, _, u in want) >= 6
+    monkeypatch.setattr(Shader, "chunk_lanes", 64)
+    monkeypatch.setattr(core, "COMPACT_MIN_LANES", 4)
+    got = [(f.event, f.primitive, [a.to_json() for a in f.uav]) for f in pixel_history(cap, x, y).fragments]
+    assert got == want
+
+
+_ACCESS_PS = r"""
+struct Hit { uint prim; float2 pos; };
+RWBuffer<uint> counts : register(u1);
+RWByteAddressBuffer raw : register(u2);
+RWTexture2D<float4> img : register(u3);
+AppendStructuredBuffer<Hit> hits : register(u4);
+float4 main(float4 pos : SV_Position, uint prim : SV_PrimitiveID) : SV_Target
+{
+    uint orig;
+    InterlockedAdd(counts[0], 5, orig);
+    raw.Store2(8, uint2(prim, orig));
+    img[uint2(pos.xy)] = float4(prim, orig, ddx(pos.x), 1);
+    Hit h;
+    h.prim = prim;
+    h.pos = pos.xy;
+    hits.Append(h);
+    return float4(1, 1, 1, 1);
+}
+"""
+
+
+def _access_capture():
+    """Two small triangles over pixel (2, 2) in one draw of an 8x8 target: two real invocations
+    at (2, 2) and helper lanes at (3, 2), (2, 3), (3, 3) of their quad."""
+    import hlslpy
+    from hlslpy.pipeline.clip import Viewport
+    from hlslpy.pipeline.resources import (
+        BufferDesc,
+        SubresourceData,
+        Texture2DDesc,
+        UnorderedAccessViewDesc,
+    )
+    from hlslpy.pipeline.states import RasterizerDesc
+
+    def run():
+        dev, ctx = hlslpy.create_device()
+        rt = dev.create_texture2d(Texture2DDesc(8, 8, format="R8G8B8A8_UNORM", bind_flags="RENDER_TARGET"))
+        rtv = dev.create_render_target_view(rt)
+        counts = dev.create_buffer(BufferDesc(16, bind_flags="UNORDERED_ACCESS"))
+        counts_uav = dev.create_unordered_access_view(
+            counts, UnorderedAccessViewDesc("R32_UINT", "BUFFER", 0, 0, 0, 0, 4))
+        raw = dev.create_buffer(BufferDesc(32, bind_flags="UNORDERED_ACCESS",
+                                           misc_flags="BUFFER_ALLOW_RAW_VIEWS"))
+        raw_uav = dev.create_unordered_access_view(
+            raw, UnorderedAccessViewDesc("R32_TYPELESS", "BUFFER", 0, 0, 0, 0, 8, flags="RAW"))
+        img = dev.create_texture2d(Texture2DDesc(8, 8, format="R32G32B32A32_FLOAT",
+                                                 bind_flags="UNORDERED_ACCESS"))
+        img_uav = dev.create_unordered_access_view(img, None)
+        hits = dev.create_buffer(BufferDesc(16 * 12, bind_flags="UNORDERED_ACCESS",
+                                            misc_flags="BUFFER_STRUCTURED", structure_byte_stride=12))
+        hits_uav = dev.create_unordered_access_view(hits, UnorderedAccessViewDesc(
+            "UNKNOWN", "BUFFER", first_element=0, num_elements=16, flags="APPEND"))
+        ctx.clear_unordered_access_view_uint(counts_uav, [100, 0, 0, 0])
+        ctx.om_set_render_targets_and_unordered_access_views(
+            1, [rtv], None, 1, 4, [counts_uav, raw_uav, img_uav, hits_uav], [0, 0, 0, 0])
+        ctx.rs_set_viewports([Viewport(0, 0, 8, 8)])
+        vs = dev.create_vertex_shader(hlslpy.compile(
+            "float4 main(float2 p : POSITION) : SV_Position { return float4(p, 0.5, 1); }"))
+        ctx.ia_set_input_layout(dev.create_input_layout([("POSITION", 0, "R32G32_FLOAT", 0, 0)], vs))
+        tris = [[(2.25, 2.25), (3.0, 2.25), (2.25, 3.0)], [(2.75, 2.75), (2.0, 2.75), (2.75, 2.0)]]
+        v = np.array([(x / 8 * 2 - 1, 1 - y / 8 * 2) for t in tris for x, y in t], np.float32)
+        ctx.ia_set_vertex_buffers(0, [dev.create_buffer(BufferDesc(v.nbytes, bind_flags="VERTEX_BUFFER"),
+                                                        SubresourceData(v))], [8], [0])
+        ctx.ia_set_primitive_topology("TRIANGLELIST")
+        ctx.vs_set_shader(vs)
+        ctx.ps_set_shader(dev.create_pixel_shader(hlslpy.compile(_ACCESS_PS)))
+        ctx.rs_set_state(dev.create_rasterizer_state(RasterizerDesc(cull_mode="D3D11_CULL_NONE")))
+        ctx.draw(6, 0)
+
+    return capture(run)
+
+
+def test_typed_raw_structured_and_append_accesses_of_two_fragments_in_one_draw():
+    """Both fragments at (2, 2) run in one shader call: the second's "before" is what the first
+    left (lane order is rasterization order), wherever the address is."""
+    cap = _access_capture()
+    ph = pixel_history(cap, 2, 2)
+    (draw,) = _draws(ph)
+    a, b = draw.fragments
+    assert (a.primitive, b.primitive) == (0, 1)
+    for f in (a, b):
+        assert [(u.kind, u.view) for u in f.uav] == [("atomic", "counts"), ("store", "raw"),
+                                                     ("store", "img"), ("Append", "hits")]
+    (add_a, raw_a, img_a, app_a), (add_b, raw_b, img_b, app_b) = a.uav, b.uav
+    assert (add_a.op, add_a.texel, add_a.value) == ("Add", (0,), 5)
+    assert (add_a.returned, add_a.after) == (100, 105) and (add_b.returned, add_b.after) == (105, 110)
+    assert raw_a.offset == 8 and raw_a.value == [0, 100] and raw_a.before == [0, 0]
+    assert raw_b.value == [1, 105] and raw_b.before == raw_a.value          # the first lane's words
+    assert img_a.texel == (2, 2) and img_a.before == [0.0, 0.0, 0.0, 0.0]
+    assert img_b.before == img_a.value == [0.0, 100.0, 1.0, 1.0]             # ddx over the helpers
+    assert (app_a.element, app_b.element) == (0, 1) and app_b.returned == 1
+    assert app_a.value == {"prim": 0, "pos": [2.5, 2.5]} and app_b.before == {"prim": 0, "pos": [0.0, 0.0]}
+    r = replay(cap)
+    raw = r.objects[raw_b.resource].data.view(np.uint32)
+    assert raw[2:4].tolist() == raw_b.value
+    hits = r.objects[app_b.resource].data.view(np.uint32).reshape(-1, 3)
+    assert hits[:2, 0].tolist() == [0, 1]
+
+
+def test_helper_lanes_and_other_pixels_make_no_accesses(monkeypatch):
+    """(3, 3) is a helper lane of both triangles' quad: it runs (ddx needs it) but its UAV
+    accesses have no effect (16.12.2), so the history shows no fragment and no access there."""
+    cap = _access_capture()
+    recorders, watched = [], []
+    real_fragments, real_watch = hist._DrawRecorder.fragments, hist._DrawRecorder.watch
+
+    def fragments(self):
+        recorders.append(self)
+        return real_fragments(self)
+
+    def watch(self, fr, shader, resources):
+        keys = real_watch(self, fr, shader, resources)
+        watched.extend(int(k) for k in keys if k >= 0)
+        return keys
+
+    monkeypatch.setattr(hist._DrawRecorder, "fragments", fragments)
+    monkeypatch.setattr(hist._DrawRecorder, "watch", watch)
+    ph = pixel_history(cap, 3, 3)
+    assert ph.fragments == []
+    (rec,) = recorders
+    helpers = [ln for ln in rec.lanes if not ln.covered]
+    assert len(helpers) == 2 and {ln.key for ln in helpers} <= set(watched)  # watched, yet silent
+    assert rec.access.accesses == {}
+    ph2 = pixel_history(cap, 2, 2)
+    assert sum(len(f.uav) for f in ph2.fragments) == 8
+
+
+def test_a_compute_dispatch_is_not_attributed_to_pixels():
+    """A compute thread has no pixel: the dispatch shows the UAV texel before/after only."""
+    import hlslpy
+    from hlslpy.pipeline.resources import Texture2DDesc
+
+    def run():
+        dev, ctx = hlslpy.create_device()
+        tex = dev.create_texture2d(Texture2DDesc(8, 8, format="R32_UINT", bind_flags="UNORDERED_ACCESS"))
+        uav = dev.create_unordered_access_view(tex, None)
+        cs = dev.create_compute_shader(hlslpy.compile(
+            "RWTexture2D<uint> t : register(u0);\n"
+            "[numthreads(8, 8, 1)] void main(uint3 id : SV_DispatchThreadID) "
+            "{ InterlockedAdd(t[id.xy], id.x + 10 * id.y); }"))
+        ctx.cs_set_shader(cs)
+        ctx.cs_set_unordered_access_views(0, [uav], [0])
+        ctx.dispatch(1, 1, 1)
+
+    ph = pixel_history(capture(run), 3, 2)
+    (ev,) = ph.events
+    assert ev.kind == "dispatch" and ev.fragments == []
+    (t,) = ev.texels
+    assert t.role == "UAV0" and np.frombuffer(t.after.raw, np.uint32)[0] == 23

@@ -17,7 +17,12 @@ the stored depth, DepthFunc, the outcome), the stencil test (StencilRef, the mas
 StencilFunc, the stored value, the outcome, the op applied and the stored value after, 17.8),
 and per render target the blend (17.1, 17.5: source and destination after the format's range
 clamp, the four factors, BlendOp/BlendOpAlpha, the blender's result), the write mask (17.15)
-and the texel before and after.
+and the texel before and after.  Each fragment also lists, in program order, the UAV accesses
+its invocation made (hlslpy.debug.uav_history: stores, Interlocked* with the original value,
+IncrementCounter/DecrementCounter with the value got, Append/Consume), wherever they land --
+the OIT fill's list node far away in a structured buffer as well as its head pointer at the
+pixel.  Helper lanes make none (16.12.2); compute dispatches are not attributed to pixels
+(a thread has no pixel): a dispatch shows only the UAV texel at the pixel before/after.
 
 JSON form (``PixelHistory.to_json()``, printed by ``hlslpy history --json``)::
 
@@ -47,15 +52,25 @@ JSON form (``PixelHistory.to_json()``, printed by ``hlslpy history --json``)::
                                                    "src_factor": [...], "dest_factor": [...],
                                                    "op": "ADD", "op_alpha": "ADD",
                                                    "src_blend": "SRC_ALPHA", ...,
-                                                   "result": [...]}}}}
+                                                   "result": [...]}}},
+                "uav": [access, ...]}
+    access   = {"slot": 2, "view": "fragmentsList" (the shader's name), "uav": view object id,
+                "resource": object id, "kind": "store" | "atomic" | "IncrementCounter"
+                | "DecrementCounter" | "Append" | "Consume", "op": "Exchange" | "Add" | ... | null,
+                "texel": [x, y] | null, "element": int | null, "member": "next" | null,
+                "offset": byte offset | null, "value": written value or atomic operand,
+                "compare": atomic comparand | null, "before": value there before,
+                "after": value left there, "returned": what the shader got back (atomic: the
+                original value; counter: its value; Consume: the element), "in_bounds": bool}
+    (values: numbers, lists for vectors/matrices, {member: value} for struct elements)
 
 A fragment's depth values are the merger's own: quantized to the depth format and held exactly
 (D24: code / (2**24 - 1) as a double), so ``fragment < stored`` is the test that ran; a texel's
 ``depth`` is what a shader reading the depth buffer sees (float32).  Other numbers are the
 float32/uint values the pipeline computed (JSON numbers; NaN and infinities as the strings
 "nan", "inf", "-inf"); colours are what a shader reading the texel sees (formats.decode).
-Fragments at the pixel: the primitive's covered lane (helper lanes are not fragments); a
-UAV texel at the pixel is shown before/after its draw or dispatch, not per invocation.
+Fragments at the pixel: the primitive's covered lane (helper lanes are not fragments).  UAV
+loads are not listed (they change nothing); a typed UAV's values are the shader's (decoded).
 """
 
 from __future__ import annotations
@@ -82,6 +97,7 @@ from ..pipeline.output_merger import (
 )
 from ..pipeline.resources import BindFlag, Texture2D
 from .capture import Capture, CaptureError, Event, _Decoder, replay
+from .uav_history import AccessRecorder, UAVAccess
 
 _F32 = np.float32
 _OUTPUTS = BindFlag.RENDER_TARGET | BindFlag.DEPTH_STENCIL | BindFlag.UNORDERED_ACCESS
@@ -197,6 +213,7 @@ class FragmentOutcome:
     depth: DepthTest | None
     stencil: StencilTest | None
     targets: dict[int, TargetOutcome]
+    uav: list[UAVAccess] = field(default_factory=list)
 
     @property
     def survived(self) -> bool:
@@ -207,6 +224,7 @@ class FragmentOutcome:
         d = _plain(self)
         d["shader_out"] = {str(k): _num(v) for k, v in self.shader_out.items()}
         d["targets"] = {str(k): _plain(v) for k, v in self.targets.items()}
+        d["uav"] = [a.to_json() for a in self.uav]
         return d
 
 
@@ -299,6 +317,8 @@ def _plain(obj: Any) -> Any:
         return {k: _plain(getattr(obj, k)) for k in obj.__dataclass_fields__ if not k.startswith("_")}
     if isinstance(obj, dict):
         return {str(k): _plain(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_plain(v) for v in obj]
     return _num(obj) if not isinstance(obj, str) else obj
 
 
@@ -326,21 +346,32 @@ class _DrawRecorder:
     """Sees one draw's fragments at (x, y): the rasterizer's lanes, the early depth/stencil
     test and the output merger (see the module docstring)."""
 
-    def __init__(self, x: int, y: int, event: Event | None = None):
+    def __init__(self, x: int, y: int, event: Event | None = None, uavs: list[Any] | None = None,
+                 oid: Any = None):
         self.x, self.y = x, y
         self.event = -1 if event is None else event.id
         self.draw = "" if event is None else call_label(event.name, event.args)
         self.lanes: list[_Lane] = []
         self._by_key: dict[int, _Lane] = {}
+        self.access = AccessRecorder(uavs or [], oid or (lambda obj: None))
+        self._order = 0
 
     def rasterized(self, fr: Any, prims: np.ndarray, cov: np.ndarray, order: int,
                    slices: np.ndarray | None = None) -> None:
+        self._order = order
         hit = np.argwhere((np.asarray(fr.x) == self.x) & (np.asarray(fr.y) == self.y))
         for q, lane in hit:
             i = 4 * int(q) + int(lane)
             ln = _Lane(order + i, int(prims[q]), bool(cov[i]), 0 if slices is None else int(slices[q]))
             self.lanes.append(ln)
             self._by_key[ln.key] = ln
+
+    def watch(self, fr: Any, shader: Any, resources: dict[str, Any]) -> np.ndarray:
+        """The pixel shader is about to run on ``fr`` (the chunk ``rasterized`` saw): each
+        lane's fragment key at the pixel, -1 elsewhere (Context.watch); records its UAVs."""
+        self.access.attach(shader, resources)
+        at = ((np.asarray(fr.x) == self.x) & (np.asarray(fr.y) == self.y)).reshape(-1)
+        return np.where(at, self._order + np.arange(at.size), -1)
 
     def pinned(self, fr: Any, cov: np.ndarray) -> np.ndarray:
         """The covered lanes at the pixel: hidden-surface removal must shade them."""
@@ -427,7 +458,13 @@ class _DrawRecorder:
                 early, shader_out, dout, ds_info["depth"], ds_info["stencil"], tgts)
 
     def fragments(self) -> list[FragmentOutcome]:
-        return [ln.outcome for ln in self.lanes if ln.outcome is not None]
+        self.access.detach()
+        out = []
+        for ln in self.lanes:
+            if ln.outcome is not None:
+                ln.outcome.uav = self.access.accesses.get(ln.key, [])
+                out.append(ln.outcome)
+        return out
 
 
 def _depth_stencil(ds: Any, fr: Any, res: MergeResult, i: int, state: Any,
@@ -511,6 +548,9 @@ class _Observer:
     def _oid(self, obj: Any) -> int:
         return next(k for k, v in self.objects.items() if v is obj)
 
+    def _oid_or_none(self, obj: Any) -> int | None:
+        return next((k for k, v in self.objects.items() if v is obj), None)
+
     def _textures(self) -> list[tuple[int, Texture2D]]:
         return [(k, v) for k, v in self.objects.items()
                 if isinstance(v, Texture2D) and v.bind_flags & _OUTPUTS
@@ -534,7 +574,7 @@ class _Observer:
         outputs = [*st.render_targets, st.depth_stencil_view]
         if ev.call.startswith("draw") and all(getattr(v, "mip_slice", 0) == 0 for v in outputs):
             # a draw into another mip level: its (x, y) is another texel, which is not followed
-            self.recorder = _DrawRecorder(self.x, self.y, ev)
+            self.recorder = _DrawRecorder(self.x, self.y, ev, list(st.om_uavs), self._oid_or_none)
             st.history = self.recorder
 
     def after(self, ev: Event) -> None:

@@ -1,8 +1,10 @@
 """A pixel history as a Rich table (``hlslpy history``): one row per event, one per fragment.
 
 Columns: the event id, what happened (the call, or a fragment's primitive and outcome), the
-depth test, the stencil test, the blend, and the colour before and after with swatches.  The
-table only renders a :class:`~hlslpy.debug.history.PixelHistory`; it computes nothing.
+depth test, the stencil test, the blend, and the colour before and after with swatches.  Under
+each fragment, one compact line per UAV access its invocation made (``u2 fragmentsList[32]
+store``, ``u1 headBuffer[32, 24] InterlockedExchange(381)`` with the values before → after and
+what it returned).  The table only renders a :class:`~hlslpy.debug.history.PixelHistory`; it computes nothing.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from rich.table import Table
 from rich.text import Text
 
 from .history import FragmentOutcome, HistoryEvent, PixelHistory, TexelChange
+from .uav_history import UAVAccess
 
 _OPS = {"NEVER": "never", "LESS": "<", "EQUAL": "==", "LESS_EQUAL": "<=", "GREATER": ">",
         "NOT_EQUAL": "!=", "GREATER_EQUAL": ">=", "ALWAYS": "always"}
@@ -104,6 +107,38 @@ def _fragment_colour(f: FragmentOutcome) -> Text:
     return t
 
 
+def _n(v: Any) -> str:
+    """A UAV value: big unsigned words (packed colours, 0xffffffff) in hex, structs by member."""
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} {_n(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, list):
+        return "(" + ", ".join(_n(x) for x in v) + ")"
+    if isinstance(v, int) and not isinstance(v, bool) and v > 0xFFFF:
+        return f"{v:#x}"
+    return _g(v)
+
+
+def _access(a: UAVAccess) -> tuple[Text, Text]:
+    """(what, before → after) of one UAV access."""
+    where = f"    u{a.slot} {a.view}"
+    if a.kind in ("IncrementCounter", "DecrementCounter"):
+        return Text(f"{where}.{a.kind}()", style="cyan"), Text(f"returned {_n(a.returned)}")
+    if a.kind == "atomic":
+        args = ", ".join(_n(v) for v in (a.compare, a.value) if v is not None)
+        what = f"{where}{a.address} Interlocked{a.op}({args})"
+    else:
+        what = f"{where}{a.address} {a.kind}" if a.kind != "store" else f"{where}{a.address} store"
+    if not a.in_bounds:
+        change = "out of bounds: " + ("dropped" if a.kind != "Consume" else "read 0")
+    elif isinstance(a.before, dict) and isinstance(a.after, dict):
+        change = ", ".join(f"{k} {_n(b)} → {_n(a.after[k])}" for k, b in a.before.items())
+    else:
+        change = f"{_n(a.before)} → {_n(a.after)}"
+    if a.kind in ("atomic", "Append", "Consume") and a.returned is not None:
+        change += f", returned {_n(a.returned)}"
+    return Text(what, style="cyan"), Text(change)
+
+
 def _event_rows(table: Table, ev: HistoryEvent) -> None:
     texels = Text("\n").join(_texel_text(t) for t in ev.texels)
     table.add_row(str(ev.id), Text(ev.label, style="bold"), "", "", "", texels)
@@ -113,6 +148,9 @@ def _event_rows(table: Table, ev: HistoryEvent) -> None:
         if f.early_depth_stencil:
             what.append(" (early depth/stencil)")
         table.add_row("", what, _depth(f), _stencil(f), _blend(f), _fragment_colour(f))
+        for a in f.uav:
+            w, change = _access(a)
+            table.add_row("", w, "", "", "", change)
 
 
 def history_table(ph: PixelHistory) -> Table:

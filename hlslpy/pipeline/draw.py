@@ -1461,7 +1461,9 @@ class _PixelStage:
             probe.record(self, fr, inputs, covered)
         outs = self.shader.run(inputs, cbuffer_data=self.bindings.cbuffer_data,
                                resources=self.bindings.resources, lanes=n, quads=True,
-                               live=covered if self.has_uavs else None)
+                               live=covered if self.has_uavs else None,
+                               watch=None if self.state.history is None or not self.has_uavs
+                               else self.state.history.watch(fr, self.shader, self.bindings.resources))
         colors: list[np.ndarray | None] = [None] * RENDER_TARGET_SLOTS
         depth = coverage = None
         z = np.ascontiguousarray(fr.z).reshape(-1)

@@ -6,7 +6,7 @@ ignored (the HLSL reference requires a multiple of 4), and every component past 
 the view reads 0 / is not written, component by component (ld_raw: "Out of bounds
 addressing on u#/t# of any given 32-bit component returns 0 for that component").  Stores and
 ``Interlocked*`` apply for the active lanes in lane order, like every UAV access
-(hlslpy.runtime.uav).
+(hlslpy.runtime.uav), and are told to the view's ``_recorder`` when pixel history set one.
 """
 
 from __future__ import annotations
@@ -23,6 +23,8 @@ from .uav import _active, serial_atomic
 class ByteAddressBufferView:
     """``ByteAddressBuffer`` (read-only SRV) and ``RWByteAddressBuffer`` over 32-bit words
     (``words`` aliases the buffer's bytes: stores land in the resource)."""
+
+    _recorder: Any = None     # pixel history's access recorder (hlslpy.debug.history), or None
 
     def __init__(self, words: np.ndarray, *, writable: bool = False, name: str = "buffer"):
         self.words = np.asarray(words).view(np.uint32).reshape(-1)
@@ -59,6 +61,8 @@ class ByteAddressBufferView:
     def _store(self, c: Any, m: Any, address: Any, value: Any, k: int) -> None:
         w, ok = self._addresses(c, address, k)
         act = _active(c, m)[:, None] & ok
+        if self._recorder is not None:
+            self._recorder.store(self, c, _active(c, m), ok, address, w, value, "store")
         if not act.any():
             return
         v = _lanes(np.asarray(value).astype(np.uint32), c.n, 0 if k == 1 else 1).reshape(c.n, k)
@@ -81,6 +85,8 @@ class ByteAddressBufferView:
         act = _active(c, m) & ok[:, 0]
         mem = self.words.view(np.int32) if np.asarray(value).dtype == np.int32 else self.words
         orig = serial_atomic(mem, w[:, 0], act, op, value, compare, c.n)
+        if self._recorder is not None:
+            self._recorder.atomic(self, c, _active(c, m), ok[:, 0], dest, op, value, compare, orig)
         return None, orig.view(np.uint32) if orig.dtype != np.uint32 else orig
 
     def hlsl_GetDimensions(self, c: Any, m: Any) -> tuple:

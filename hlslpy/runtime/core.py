@@ -44,6 +44,9 @@ class Context:
     #: failed an early depth/stencil test run for derivatives only; their UAV accesses are
     #: ignored and their immediate atomics return 0 (D3D11.3 16.12.2, 16.13).
     live: np.ndarray | None = None
+    #: pixel history: each lane's fragment key when it is an invocation at the watched pixel,
+    #: else -1 (None: no pixel is watched).  UAV recorders attribute accesses by it.
+    watch: np.ndarray | None = None
 
     def nolanes(self) -> np.ndarray:
         return np.zeros(self.n, dtype=bool)
@@ -434,7 +437,8 @@ class Compactor:
         self.idx = idx
         self.c = Context(n=len(idx), g=c.g, quads=c.quads, loop_limit=c.loop_limit, spans=c.spans,
                          tracer=None, stream=c.stream, resources=c.resources,
-                         live=None if c.live is None else c.live[idx])
+                         live=None if c.live is None else c.live[idx],
+                         watch=None if c.watch is None else c.watch[idx])
         self.mask = m[idx]
 
     def take(self, x: Any, rank: Any) -> Any:

@@ -9,6 +9,10 @@ lane by lane.  Reads past the end return 0 and writes past the end are dropped (
 
 The views wrap numpy arrays that alias the resource's memory (the pipeline passes views of
 its raw bytes), so writes land in the resource.
+
+A view's ``_recorder`` (None except under hlslpy.debug.history's pixel history) is told of
+every store, atomic, counter, Append and Consume before or after it applies; it keeps only the
+lanes of ``Context.watch`` (the watched pixel's invocations), so normal runs pay one test.
 """
 
 from __future__ import annotations
@@ -38,6 +42,7 @@ class _Indexed:
 
     data: np.ndarray          # (elements...) or structured
     shape: tuple[int, ...]    # index space, e.g. (H, W) for a 2D texture, (count,) for buffers
+    _recorder: Any = None     # pixel history's access recorder (hlslpy.debug.history), or None
 
     def _flat_index(self, index: Any, n: int) -> tuple[np.ndarray, np.ndarray]:
         idx = np.asarray(index).astype(np.int64)
@@ -88,6 +93,8 @@ class RWTextureView(_Indexed):
     def hlsl_store(self, c: Any, m: Any, index: Any, value: Any) -> None:
         i, ok = self._flat_index(index, c.n)
         act = _active(c, m) & ok
+        if self._recorder is not None:
+            self._recorder.store(self, c, _active(c, m), ok, index, i, value, "store")
         if not act.any():
             return
         v = _lanes(np.asarray(value, self.flat.dtype), c.n, 1 if self.channels else 0)
@@ -98,7 +105,10 @@ class RWTextureView(_Indexed):
             raise RuntimeShaderError(f"Interlocked{op} needs a single-component 32-bit integer UAV, '{self.name}' has {self.channels}")
         i, ok = self._flat_index(index, c.n)
         act = _active(c, m) & ok
-        return serial_atomic(self.flat.reshape(-1), i, act, op, value, compare, c.n)
+        orig = serial_atomic(self.flat.reshape(-1), i, act, op, value, compare, c.n)
+        if self._recorder is not None:
+            self._recorder.atomic(self, c, _active(c, m), ok, index, op, value, compare, orig)
+        return orig
 
     def hlsl_GetDimensions(self, c: Any, m: Any) -> tuple:
         ext = self.shape[::-1]
@@ -133,35 +143,44 @@ class RWStructuredBufferView(_Indexed):
     hlsl_Load = hlsl_load
 
     def hlsl_store(self, c: Any, m: Any, index: Any, value: Any) -> None:
+        self._store(c, m, index, value, "store")
+
+    def _store(self, c: Any, m: Any, index: Any, value: Any, kind: str) -> None:
         i, ok = self._flat_index(index, c.n)
         act = _active(c, m) & ok
+        if self._recorder is not None:
+            self._recorder.store(self, c, _active(c, m), ok, index, i, value, kind)
         if not act.any():
             return
         write_element(self.data, i[act], value, self.element, act)
 
     def hlsl_IncrementCounter(self, c: Any, m: Any) -> np.ndarray:
-        """Each active lane gets the counter's value before its own increment, in lane order."""
-        act = _active(c, m)
-        k = np.cumsum(act) - act
-        out = (self.counter + k).astype(np.int64)
-        self.counter += int(act.sum())
-        return np.where(act, out, 0).astype(np.uint32)
+        return self._count(c, m, +1, "IncrementCounter")
 
     def hlsl_DecrementCounter(self, c: Any, m: Any) -> np.ndarray:
-        """Each active lane gets the counter's value after its own decrement."""
+        return self._count(c, m, -1, "DecrementCounter")
+
+    def _count(self, c: Any, m: Any, step: int, kind: str | None) -> np.ndarray:
+        """The hidden counter, lane by lane in lane order: an increment hands each active lane
+        the value before its own increment, a decrement the value after its own decrement."""
         act = _active(c, m)
-        k = np.cumsum(act)
-        out = self.counter - k
-        self.counter -= int(act.sum())
-        return np.where(act, out, 0).astype(np.int64).astype(np.uint32)
+        k = np.cumsum(act) - (act if step > 0 else 0)
+        out = np.where(act, self.counter + step * k, 0).astype(np.int64).astype(np.uint32)
+        if self._recorder is not None and kind is not None:
+            self._recorder.counter(self, c, act, kind, out)
+        self.counter += step * int(act.sum())
+        return out
 
     def hlsl_Append(self, c: Any, m: Any, value: Any) -> None:
-        slot = self.hlsl_IncrementCounter(c, m)
-        self.hlsl_store(c, m, slot, value)
+        self._store(c, m, self._count(c, m, +1, None), value, "Append")
 
     def hlsl_Consume(self, c: Any, m: Any) -> Any:
-        slot = self.hlsl_DecrementCounter(c, m)
-        return self.hlsl_load(c, m, slot)
+        slot = self._count(c, m, -1, None)
+        out = self.hlsl_load(c, m, slot)
+        if self._recorder is not None:
+            i, ok = self._flat_index(slot, c.n)
+            self._recorder.consume(self, c, _active(c, m), ok, i, out)
+        return out
 
     def hlsl_GetDimensions(self, c: Any, m: Any) -> tuple:
         return (None, np.uint32(len(self.data)), np.uint32(self.data.dtype.itemsize))
@@ -171,7 +190,10 @@ class RWStructuredBufferView(_Indexed):
         i, ok = self._flat_index(index, c.n)
         act = _active(c, m) & ok
         col = self.data[field] if field else self.data
-        return serial_atomic(col, i, act, op, value, compare, c.n)
+        orig = serial_atomic(col, i, act, op, value, compare, c.n)
+        if self._recorder is not None:
+            self._recorder.atomic(self, c, _active(c, m), ok, index, op, value, compare, orig, field)
+        return orig
 
 
 def _masked(v: Any, ok: np.ndarray) -> Any:
