@@ -3,6 +3,7 @@ depth/stencil/blend outcome, exact against the replayed frame."""
 
 from __future__ import annotations
 
+import io
 import json
 from functools import cache
 
@@ -357,9 +358,11 @@ RWBuffer<uint> counts : register(u1);
 RWByteAddressBuffer raw : register(u2);
 RWTexture2D<float4> img : register(u3);
 AppendStructuredBuffer<Hit> hits : register(u4);
+ConsumeStructuredBuffer<uint> todo : register(u5);
+RWStructuredBuffer<Hit> tally : register(u6);
 float4 main(float4 pos : SV_Position, uint prim : SV_PrimitiveID) : SV_Target
 {
-    uint orig;
+    uint orig, bits;
     InterlockedAdd(counts[0], 5, orig);
     raw.Store2(8, uint2(prim, orig));
     img[uint2(pos.xy)] = float4(prim, orig, ddx(pos.x), 1);
@@ -367,6 +370,9 @@ float4 main(float4 pos : SV_Position, uint prim : SV_PrimitiveID) : SV_Target
     h.prim = prim;
     h.pos = pos.xy;
     hits.Append(h);
+    uint job = todo.Consume();
+    InterlockedOr(tally[1].prim, 1u << (prim + job), bits);
+    InterlockedMax(counts[9], job);
     return float4(1, 1, 1, 1);
 }
 """
@@ -403,9 +409,19 @@ def _access_capture():
                                             misc_flags="BUFFER_STRUCTURED", structure_byte_stride=12))
         hits_uav = dev.create_unordered_access_view(hits, UnorderedAccessViewDesc(
             "UNKNOWN", "BUFFER", first_element=0, num_elements=16, flags="APPEND"))
+        todo = dev.create_buffer(BufferDesc(16, bind_flags="UNORDERED_ACCESS", misc_flags="BUFFER_STRUCTURED",
+                                            structure_byte_stride=4),
+                                 SubresourceData(np.array([7, 8, 9, 10], np.uint32)))
+        todo_uav = dev.create_unordered_access_view(todo, UnorderedAccessViewDesc(
+            "UNKNOWN", "BUFFER", first_element=0, num_elements=4, flags="APPEND"))
+        tally = dev.create_buffer(BufferDesc(2 * 12, bind_flags="UNORDERED_ACCESS",
+                                             misc_flags="BUFFER_STRUCTURED", structure_byte_stride=12))
+        tally_uav = dev.create_unordered_access_view(tally, UnorderedAccessViewDesc(
+            "UNKNOWN", "BUFFER", first_element=0, num_elements=2))
         ctx.clear_unordered_access_view_uint(counts_uav, [100, 0, 0, 0])
         ctx.om_set_render_targets_and_unordered_access_views(
-            1, [rtv], None, 1, 4, [counts_uav, raw_uav, img_uav, hits_uav], [0, 0, 0, 0])
+            1, [rtv], None, 1, 6, [counts_uav, raw_uav, img_uav, hits_uav, todo_uav, tally_uav],
+            [0, 0, 0, 0, 4, 0])
         ctx.rs_set_viewports([Viewport(0, 0, 8, 8)])
         vs = dev.create_vertex_shader(hlslpy.compile(
             "float4 main(float2 p : POSITION) : SV_Position { return float4(p, 0.5, 1); }"))
@@ -433,8 +449,10 @@ def test_typed_raw_structured_and_append_accesses_of_two_fragments_in_one_draw()
     assert (a.primitive, b.primitive) == (0, 1)
     for f in (a, b):
         assert [(u.kind, u.view) for u in f.uav] == [("atomic", "counts"), ("store", "raw"),
-                                                     ("store", "img"), ("Append", "hits")]
-    (add_a, raw_a, img_a, app_a), (add_b, raw_b, img_b, app_b) = a.uav, b.uav
+                                                     ("store", "img"), ("Append", "hits"),
+                                                     ("Consume", "todo"), ("atomic", "tally"),
+                                                     ("atomic", "counts")]
+    (add_a, raw_a, img_a, app_a, job_a, or_a, max_a), (add_b, raw_b, img_b, app_b, job_b, or_b, max_b) = a.uav, b.uav
     assert (add_a.op, add_a.texel, add_a.value) == ("Add", (0,), 5)
     assert (add_a.returned, add_a.after) == (100, 105) and (add_b.returned, add_b.after) == (105, 110)
     assert raw_a.offset == 8 and raw_a.value == [0, 100] and raw_a.before == [0, 0]
@@ -443,6 +461,16 @@ def test_typed_raw_structured_and_append_accesses_of_two_fragments_in_one_draw()
     assert img_b.before == img_a.value == [0.0, 100.0, 1.0, 1.0]             # ddx over the helpers
     assert (app_a.element, app_b.element) == (0, 1) and app_b.returned == 1
     assert app_a.value == {"prim": 0, "pos": [2.5, 2.5]} and app_b.before == {"prim": 0, "pos": [0.0, 0.0]}
+    # Consume hands out the counter's value after each decrement: elements 3, then 2
+    assert (job_a.element, job_a.returned, job_b.element, job_b.returned) == (3, 10, 2, 9)
+    # an atomic on a struct member of a structured element: the address names the member
+    assert (or_a.op, or_a.element, or_a.member, or_a.address) == ("Or", 1, "prim", "[1].prim")
+    assert (or_a.value, or_a.before, or_a.after) == (1 << 10, 0, 1 << 10)
+    assert (or_b.value, or_b.before, or_b.after) == (1 << 10, 1 << 10, 1 << 10)
+    # 5.3.3: out of bounds -- nothing written, 0 returned
+    for m in (max_a, max_b):
+        assert m.texel == (9,) and not m.in_bounds and m.returned == 0 and m.before is m.after is None
+    assert (max_a.value, max_b.value) == (10, 9)
     r = replay(cap)
     raw = r.objects[raw_b.resource].data.view(np.uint32)
     assert raw[2:4].tolist() == raw_b.value
@@ -475,7 +503,7 @@ def test_helper_lanes_and_other_pixels_make_no_accesses(monkeypatch):
     assert len(helpers) == 2 and {ln.key for ln in helpers} <= set(watched)  # watched, yet silent
     assert rec.access.accesses == {}
     ph2 = pixel_history(cap, 2, 2)
-    assert sum(len(f.uav) for f in ph2.fragments) == 8
+    assert sum(len(f.uav) for f in ph2.fragments) == 14
 
 
 def test_a_compute_dispatch_is_not_attributed_to_pixels():
@@ -500,3 +528,23 @@ def test_a_compute_dispatch_is_not_attributed_to_pixels():
     assert ev.kind == "dispatch" and ev.fragments == []
     (t,) = ev.texels
     assert t.role == "UAV0" and np.frombuffer(t.after.raw, np.uint32)[0] == 23
+
+
+def test_cli_history_lists_each_fragments_uav_accesses(capsys):
+    from rich.console import Console
+
+    from hlslpy.cli import main
+    from hlslpy.debug.history_view import history_table
+
+    cap, _ = _lesson("4.5")
+    con = Console(record=True, width=240, file=io.StringIO())
+    con.print(history_table(pixel_history(cap, 32, 24)))
+    text = con.export_text()
+    for word in ("u2 fragmentsList.IncrementCounter()", "u1 headBuffer[32, 24] InterlockedExchange(",
+                 "0xffffffff → ", "store", "next 0 → "):
+        assert word in text, word
+    assert main(["history", "4.5", "--pixel", "32,24", "--size", "64x48", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    acc = [a for e in doc["events"] for f in e["fragments"] for a in f["uav"]]
+    assert [a["kind"] for a in acc] == ["IncrementCounter", "atomic", "store"] * 3
+    assert all(a["resource"] is not None and a["uav"] is not None for a in acc)

@@ -108,12 +108,12 @@ def _fragment_colour(f: FragmentOutcome) -> Text:
 
 
 def _n(v: Any) -> str:
-    """A UAV value: big unsigned words (packed colours, 0xffffffff) in hex, structs by member."""
+    """A UAV value: words above 2**24 (packed colours, 0xffffffff) in hex, structs by member."""
     if isinstance(v, dict):
         return "{" + ", ".join(f"{k} {_n(x)}" for k, x in v.items()) + "}"
     if isinstance(v, list):
         return "(" + ", ".join(_n(x) for x in v) + ")"
-    if isinstance(v, int) and not isinstance(v, bool) and v > 0xFFFF:
+    if isinstance(v, int) and not isinstance(v, bool) and v > 0xFFFFFF:
         return f"{v:#x}"
     return _g(v)
 
@@ -127,14 +127,17 @@ def _access(a: UAVAccess) -> tuple[Text, Text]:
         args = ", ".join(_n(v) for v in (a.compare, a.value) if v is not None)
         what = f"{where}{a.address} Interlocked{a.op}({args})"
     else:
-        what = f"{where}{a.address} {a.kind}" if a.kind != "store" else f"{where}{a.address} store"
+        what = f"{where}{a.address} {a.kind}"
+    if a.kind == "Consume":
+        return Text(what, style="cyan"), Text(f"read {_n(a.returned)}"
+                                              + ("" if a.in_bounds else " (out of bounds)"))
     if not a.in_bounds:
-        change = "out of bounds: " + ("dropped" if a.kind != "Consume" else "read 0")
+        change = "out of bounds: dropped"
     elif isinstance(a.before, dict) and isinstance(a.after, dict):
         change = ", ".join(f"{k} {_n(b)} → {_n(a.after[k])}" for k, b in a.before.items())
     else:
         change = f"{_n(a.before)} → {_n(a.after)}"
-    if a.kind in ("atomic", "Append", "Consume") and a.returned is not None:
+    if a.kind in ("atomic", "Append") and a.returned is not None:
         change += f", returned {_n(a.returned)}"
     return Text(what, style="cyan"), Text(change)
 

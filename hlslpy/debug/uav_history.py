@@ -62,13 +62,13 @@ class UAVAccess:
 
     @property
     def address(self) -> str:
-        """``[3, 4]``, ``[17].next``, ``+16``: the address as HLSL would index it."""
+        """``[3, 4]``, ``[17].next``, ``[byte 16]``: the address as the shader indexed it."""
         if self.texel is not None:
             return "[" + ", ".join(str(c) for c in self.texel) + "]"
         if self.element is not None:
             return f"[{self.element}]" + (f".{self.member}" if self.member else "")
         if self.offset is not None:
-            return f"+{self.offset}"
+            return f"[byte {self.offset}]"
         return ""
 
     def to_json(self) -> dict[str, Any]:
