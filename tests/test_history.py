@@ -548,3 +548,14 @@ def test_cli_history_lists_each_fragments_uav_accesses(capsys):
     acc = [a for e in doc["events"] for f in e["fragments"] for a in f["uav"]]
     assert [a["kind"] for a in acc] == ["IncrementCounter", "atomic", "store"] * 3
     assert all(a["resource"] is not None and a["uav"] is not None for a in acc)
+
+
+def test_4_5_a_fragment_behind_the_cube_fails_early_depth_and_appends_no_node():
+    """[earlydepthstencil]: the red square's fragment behind the cube fails the depth test
+    before the shader, so its invocation has no UAV side effects (16.9.3, 16.12.2); the square
+    in front of the cube appends the pixel's only node."""
+    cap, _ = _lesson("4.5")
+    ph = pixel_history(cap, 38, 25)
+    fill = [f for f in ph.fragments if f.early_depth_stencil]
+    assert [(f.outcome, len(f.uav)) for f in fill] == [("depth test failed", 0), ("passed", 3)]
+    assert fill[1].uav[1].before == 0xFFFFFFFF                   # the list was empty
