@@ -559,3 +559,27 @@ def test_4_5_a_fragment_behind_the_cube_fails_early_depth_and_appends_no_node():
     fill = [f for f in ph.fragments if f.early_depth_stencil]
     assert [(f.outcome, len(f.uav)) for f in fill] == [("depth test failed", 0), ("passed", 3)]
     assert fill[1].uav[1].before == 0xFFFFFFFF                   # the list was empty
+
+
+def test_counters_report_the_value_each_watched_invocation_got():
+    """IncrementCounter hands out the value before, DecrementCounter the value after each
+    lane's own step, in lane order; lanes that are not live (helpers) or not watched are not
+    reported, and a view without a recorder reports nothing."""
+    from hlslpy.debug.uav_history import AccessRecorder
+    from hlslpy.runtime.core import Context
+    from hlslpy.runtime.uav import RWStructuredBufferView
+
+    view = RWStructuredBufferView(np.zeros(8, np.uint32), counter=5, name="list")
+    rec = AccessRecorder([], lambda obj: None)
+    view._recorder = rec
+    rec._slots[id(view)] = (3, "list")
+    c = Context(n=4, live=np.array([True, False, True, True]), watch=np.array([10, 11, -1, 13]))
+    assert view.hlsl_IncrementCounter(c, None).tolist() == [5, 0, 6, 7]
+    assert view.hlsl_DecrementCounter(c, None).tolist() == [7, 0, 6, 5]
+    got = {k: [(a.kind, a.returned, a.slot, a.view) for a in v] for k, v in rec.accesses.items()}
+    assert got == {10: [("IncrementCounter", 5, 3, "list"), ("DecrementCounter", 7, 3, "list")],
+                   13: [("IncrementCounter", 7, 3, "list"), ("DecrementCounter", 5, 3, "list")]}
+    rec.detach()
+    view._recorder = None
+    view.hlsl_IncrementCounter(c, None)
+    assert sum(len(v) for v in rec.accesses.values()) == 4

@@ -2,5 +2,6 @@
 history, as plain data (see docs/architecture.md, "A question's way")."""
 
 from .history import PixelHistory, pixel_history
+from .uav_history import UAVAccess
 
-__all__ = ["PixelHistory", "pixel_history"]
+__all__ = ["PixelHistory", "UAVAccess", "pixel_history"]
