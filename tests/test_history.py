@@ -583,3 +583,69 @@ def test_counters_report_the_value_each_watched_invocation_got():
     view._recorder = None
     view.hlsl_IncrementCounter(c, None)
     assert sum(len(v) for v in rec.accesses.values()) == 4
+
+
+def test_a_full_frame_pass_attributes_accesses_of_a_lane_past_the_first_65536_lane_chunk():
+    """512x512 full-screen quad: every invocation takes a ticket from a counter; those of the
+    bottom rows (a branch few lanes take, calling a function: the runtime runs it on compacted
+    lanes) count themselves and store the ticket at their pixel.  The pixel near the end runs in a later chunk of
+    Shader.run; its ticket, as the history reports it, is the one the replayed texture holds."""
+    import hlslpy
+    from hlslpy.pipeline.clip import Viewport
+    from hlslpy.pipeline.resources import (
+        BufferDesc,
+        SubresourceData,
+        Texture2DDesc,
+        UnorderedAccessViewDesc,
+    )
+
+    n = 512
+
+    def run():
+        dev, ctx = hlslpy.create_device()
+        rt = dev.create_texture2d(Texture2DDesc(n, n, format="R8G8B8A8_UNORM", bind_flags="RENDER_TARGET"))
+        counts = dev.create_buffer(BufferDesc(8, bind_flags="UNORDERED_ACCESS"))
+        counts_uav = dev.create_unordered_access_view(
+            counts, UnorderedAccessViewDesc("R32_UINT", "BUFFER", 0, 0, 0, 0, 2))
+        ids = dev.create_texture2d(Texture2DDesc(n, n, format="R32_UINT", bind_flags="UNORDERED_ACCESS"))
+        ctx.om_set_render_targets_and_unordered_access_views(
+            1, [dev.create_render_target_view(rt)], None, 1, 2,
+            [counts_uav, dev.create_unordered_access_view(ids, None)], [0, 0])
+        ctx.rs_set_viewports([Viewport(0, 0, n, n)])
+        vs = dev.create_vertex_shader(hlslpy.compile(
+            "float4 main(float2 p : POSITION) : SV_Position { return float4(p, 0.5, 1); }"))
+        ctx.ia_set_input_layout(dev.create_input_layout([("POSITION", 0, "R32G32_FLOAT", 0, 0)], vs))
+        v = np.array([(-1, 1), (1, 1), (-1, -1), (-1, -1), (1, 1), (1, -1)], np.float32)
+        ctx.ia_set_vertex_buffers(0, [dev.create_buffer(BufferDesc(v.nbytes, bind_flags="VERTEX_BUFFER"),
+                                                        SubresourceData(v))], [8], [0])
+        ctx.ia_set_primitive_topology("TRIANGLELIST")
+        ctx.vs_set_shader(vs)
+        ctx.ps_set_shader(dev.create_pixel_shader(hlslpy.compile(r"""
+            RWBuffer<uint> counts : register(u1);
+            RWTexture2D<uint> ids : register(u2);
+            void mark(uint2 p, uint ticket)
+            {
+                uint late;
+                InterlockedAdd(counts[1], 1, late);
+                ids[p] = ticket;
+            }
+            float4 main(float4 pos : SV_Position) : SV_Target
+            {
+                uint ticket;
+                InterlockedAdd(counts[0], 1, ticket);
+                if (pos.y >= 500)
+                    mark(uint2(pos.xy), ticket);
+                return float4(1, 1, 1, 1);
+            }""")))
+        ctx.draw(6, 0)
+
+    cap = capture(run)
+    x, y = 500, 501
+    (f,) = pixel_history(cap, x, y).fragments
+    add, late, store = f.uav
+    assert add.returned > Shader.chunk_lanes                # lanes before it: a later chunk
+    assert late.texel == (1,) and 0 < late.returned < 12 * n
+    assert store.texel == (x, y) and store.value == add.returned and store.before == 0
+    r = replay(cap)
+    ids = next(o for o in r.objects.values() if getattr(o, "width", 0) == n and o.format.dxgi_name == "R32_UINT")
+    assert int(ids.subresources[0][y, x].view(np.uint32)[0]) == add.returned
