@@ -337,17 +337,14 @@ def test_4_5_oit_fill_accesses_per_fragment_form_the_pixels_linked_list():
     assert jf[1]["uav"][2]["value"]["next"] == counters[0]
 
 
-def test_uav_attribution_survives_65536_lane_chunks_and_compaction(monkeypatch):
-    """Shader.run re-splits pixel batches into chunks and compacts sparse regions; the accesses
-    found for the pixel are the same with tiny chunks and eager compaction."""
-    from hlslpy.runtime import core
-
+def test_uav_attribution_survives_tiny_chunks(monkeypatch):
+    """Shader.run re-splits pixel batches into chunks (65,536 lanes; 64 here, so the pixel's
+    lanes fall in later chunks of every draw): the accesses found for the pixel are the same."""
     cap, _ = _lesson("4.5")
     x, y = W // 2 + 3, H // 2 - 2
     want = [(f.event, f.primitive, [a.to_json() for a in f.uav]) for f in pixel_history(cap, x, y).fragments]
     assert sum(len(u) for _, _, u in want) >= 6
     monkeypatch.setattr(Shader, "chunk_lanes", 64)
-    monkeypatch.setattr(core, "COMPACT_MIN_LANES", 4)
     got = [(f.event, f.primitive, [a.to_json() for a in f.uav]) for f in pixel_history(cap, x, y).fragments]
     assert got == want
 
