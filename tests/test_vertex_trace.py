@@ -302,16 +302,18 @@ def test_cli_mesh_table(capsys):
 
 # ------------------------------------------------------------------------------- probe runs
 
-@pytest.mark.parametrize("lesson,pixel", [("3.3", (40, 30)), ("2.9", (40, 30)), ("2.10", (41, 31)), ("4.1", (43, 36)), ("4.4", (31, 48))])
-def test_pixel_probe_under_the_quad_scissor_sees_what_the_whole_draw_sees(lesson, pixel):
+@pytest.mark.parametrize("lesson,pixel,draw", [("3.3", (40, 30), -1), ("2.9", (40, 30), -1), ("2.10", (41, 31), -1),
+                                              ("4.1", (43, 36), 0), ("4.4", (31, 48), -1)])
+def test_pixel_probe_under_the_quad_scissor_sees_what_the_whole_draw_sees(lesson, pixel, draw):
     """The probe run is scissored to the pixel's quad (§15.7): the quads at the pixel keep
-    their primitives, coverage and interpolated inputs bit for bit."""
+    their primitives, coverage and interpolated inputs bit for bit.  ``draw`` indexes the
+    lesson's draws (4.1: the first G-buffer draw, with its three render targets)."""
     from hlslpy.debug.capture import probe_draw
     from hlslpy.debug.pixel import PixelProbe
 
     les = tut.lesson(lesson)
     cap = capture(lambda: les.render(width=80, height=60, time=1.0 if les.animated else 0.0))
-    ev = _last_draw(cap)
+    ev = [e.id for e in cap.events if e.call.startswith("draw")][draw]
     whole, quad = PixelProbe(*pixel), PixelProbe(*pixel)
     probe_draw(cap, ev, whole, "test")
     x, y = pixel
