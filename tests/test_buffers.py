@@ -61,8 +61,17 @@ void main(uint3 id : SV_DispatchThreadID) {
 """
 
 
-def test_structured_buffer_srv_nested_structs_arrays_and_matrices_follow_the_structured_layout():
-    dev, ctx, cs = _cs(NESTED)
+# The same reads as members of sb[i] directly (buf[i].f gathers one member: same values).
+NESTED_MEMBERS = NESTED.replace("asuint(e.a)", "asuint(sb[id.x].a)").replace(
+    "asuint(e.inner[1].uv)", "asuint(sb[id.x].inner[1].uv)").replace(
+    "e.inner[1].id[1]", "sb[id.x].inner[1].id[1]").replace(
+    "e.m[0][1], e.m[1][0], e.r[1][2]", "sb[id.x].m[0][1], sb[id.x].m[1][0], sb[id.x].r[1][2]")
+
+
+@pytest.mark.parametrize("src", [NESTED, NESTED_MEMBERS], ids=["whole_element", "members"])
+def test_structured_buffer_srv_nested_structs_arrays_and_matrices_follow_the_structured_layout(src):
+    assert src.count("sb[id.x]") == (1 if src is NESTED else 7)
+    dev, ctx, cs = _cs(src)
     dt = element_dtype(_element_type(cs, "sb"))
     # tight packing: float4 16 + 2 x (float2 8 + uint[2] 8) + float3x3 36 + float2x3 24
     assert dt.itemsize == 16 + 32 + 36 + 24

@@ -1132,11 +1132,21 @@ class Emitter:
 
     def member(self, e: ast.Member) -> str:
         o = e.object
+        if (e.kind == "field" and not self.trace and isinstance(o, ast.Index) and isinstance(o.object.type, T.ObjectType)
+                and o.object.type.kind in (T.ObjectKind.STRUCTUREDBUFFER, T.ObjectKind.RWSTRUCTUREDBUFFER)
+                and isinstance(o.object.type.element, T.StructType)):
+            # buf[i].f gathers that member only (the traced variant keeps the whole-record read)
+            obj = self.ex(o.object)
+            acc = getattr(o, "access", None)
+            i = self.conv(self.ex(o.index), o.index.type, acc.index_type if acc else o.index.type)
+            v = self.tmp()
+            self.w(f"{v} = {obj}.hlsl_load_member(c, m, {i}, {field_key(e.name)!r})")
+            return v
         if (e.kind == "field" and isinstance(o, ast.Index) and isinstance(o.object.type, T.ArrayType)
                 and isinstance(o.object.type.element, T.StructType) and _groupshared(o.object) is None):
             # a[i].f reads only the field's array, not every field of the element
             arr = self.ex(o.object)
-            return f"R.index(c, {arr}[{field_key(e.name)!r}], {self.ex(o.index)}, {tinfo_code(tinfo(e.type))})"
+            return f"R.index(c, {arr}[{field_key(e.name)!r}], {self.ex(o.index)}, {tinfo_code(tinfo(e.type))}, m)"
         obj = self.ex(o)
         if e.kind == "field":
             return f"{obj}[{field_key(e.name)!r}]"
@@ -1171,7 +1181,7 @@ class Emitter:
         if gs is not None and isinstance(ot, T.ArrayType):
             return f"R.gs_index(c, {self.var(gs)}, {i}, {tinfo_code(tinfo(ot.element))})"
         if isinstance(ot, T.ArrayType):
-            return f"R.index(c, {obj}, {i}, {tinfo_code(tinfo(ot.element))})"
+            return f"R.index(c, {obj}, {i}, {tinfo_code(tinfo(ot.element))}, m)"
         if isinstance(ot, T.VectorType):
             return f"R.vindex(c, {obj}, {i})"
         if isinstance(ot, T.MatrixType):

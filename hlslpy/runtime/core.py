@@ -222,35 +222,57 @@ def put_mswz(c: Context, old: Any, new: Any, flat: tuple[int, ...], m: Mask) -> 
     return out
 
 
-def index(c: Context, arr: Any, i: Any, elem_rank: int) -> Any:
+def index(c: Context, arr: Any, i: Any, elem_rank: Any, m: Mask = None) -> Any:
     """``arr[i]`` for an HLSL array, vector or matrix row.
 
     Out-of-range indices read 0 (deterministic; D3D11 leaves indexable-temp overruns
-    undefined).  ``i`` may be uniform or per lane.
+    undefined).  ``i`` may be uniform or per lane; ``m`` (the active lanes) lets an index
+    that is the same on every active lane read one column (what inactive lanes read is
+    never observed).
     """
+    return _index(c, arr, _same_index(np.asarray(i), m), elem_rank)
+
+
+def _index(c: Context, arr: Any, i: np.ndarray, elem_rank: Any) -> Any:
     if isinstance(arr, dict):
-        return {k: index(c, v, i, elem_rank[k] if isinstance(elem_rank, dict) else elem_rank)
+        return {k: _index(c, v, i, elem_rank[k] if isinstance(elem_rank, dict) else elem_rank)
                 for k, v in arr.items()}
     arr = np.asarray(arr)
-    i = np.asarray(i)
     varying = arr.ndim == elem_rank + 2
     size = arr.shape[1 if varying else 0]
-    ii = i.astype(np.int64)
-    ok = (ii >= 0) & (ii < size)
-    safe = np.where(ok, ii, 0)
     if i.ndim == 0:
-        if not bool(ok):
+        k = int(i)
+        if not 0 <= k < size:
             shape = (arr.shape[0],) + arr.shape[2:] if varying else arr.shape[1:]
             return np.zeros(shape, dtype=arr.dtype)
         # a copy: an element read must not follow later in-place stores (see own)
-        return arr[:, int(safe)].copy() if varying else arr[int(safe)]
+        return arr[:, k].copy() if varying else arr[k]
+    ii = i.astype(np.int64)
+    ok = (ii >= 0) & (ii < size)
+    allok = bool(ok.all())
+    safe = ii if allok else np.where(ok, ii, 0)
     if varying:
-        out = arr[np.arange(arr.shape[0]), safe]
+        n = arr.shape[0]
+        flat = arr.reshape((n * size,) + arr.shape[2:])
+        out = flat.take(np.arange(n) * size + safe, axis=0)
     else:
-        out = arr[safe]
-    if not ok.all():
+        out = arr.take(safe, axis=0)
+    if not allok:
         out = np.where(_expand_mask(ok, out.ndim), out, np.zeros((), dtype=out.dtype))
     return out
+
+
+def _same_index(i: np.ndarray, m: Mask) -> np.ndarray:
+    """A per-lane index that holds the same value on every active lane as that one value (a
+    loop counter that became per-lane under a mask): one column instead of a gather."""
+    if i.ndim != 1 or not i.size:
+        return i
+    if m is None:
+        return i[0] if (i == i[0]).all() else i
+    first = int(np.argmax(m))
+    if not m[first]:
+        return i[0]                     # no active lane: any element will do
+    return i[first] if not ((i != i[first]) & m).any() else i
 
 
 def put_index(c: Context, arr: Any, i: Any, new: Any, m: Mask, elem_rank: int,
@@ -260,9 +282,14 @@ def put_index(c: Context, arr: Any, i: Any, new: Any, m: Mask, elem_rank: int,
     The result is a private copy, except with ``own=True`` (the variable holds a private
     full-lane array made by :func:`own`), where the array is updated in place.
     """
+    return _put_index(c, arr, _same_index(np.asarray(i), m), new, m, elem_rank, own)
+
+
+def _put_index(c: Context, arr: Any, i: np.ndarray, new: Any, m: Mask, elem_rank: Any,
+               own: bool) -> Any:
     if isinstance(arr, dict):
-        return {k: put_index(c, arr[k], i, new[k], m,
-                             elem_rank[k] if isinstance(elem_rank, dict) else elem_rank, own)
+        return {k: _put_index(c, arr[k], i, new[k], m,
+                              elem_rank[k] if isinstance(elem_rank, dict) else elem_rank, own)
                 for k in arr}
     if (own and isinstance(arr, np.ndarray) and arr.ndim == elem_rank + 2 and arr.shape[0] == c.n
             and arr.flags.writeable):
@@ -270,24 +297,26 @@ def put_index(c: Context, arr: Any, i: Any, new: Any, m: Mask, elem_rank: int,
     else:
         out = np.array(lanes(c, arr, elem_rank + 1))
     new = np.asarray(new, dtype=out.dtype)
-    i = np.asarray(i).astype(np.int64)
     size = out.shape[1]
-    act = active(c, m)
     if i.ndim == 0:
-        if not 0 <= int(i) < size:
+        k = int(i)
+        if not 0 <= k < size:
             return out
+        dst = out[:, k]
         if m is None:
-            out[:, int(i)] = new
-            return out
-        out[act, int(i)] = np.broadcast_to(new, (c.n,) + out.shape[2:])[act]
+            dst[...] = new
+        else:
+            np.copyto(dst, np.broadcast_to(new, dst.shape), where=_expand_mask(m, dst.ndim))
         return out
-    ii = np.broadcast_to(i, (c.n,))
-    act = act & (ii >= 0) & (ii < size)
-    if not act.any():
+    ii = np.broadcast_to(i.astype(np.int64), (c.n,))
+    act = active(c, m) & (ii >= 0) & (ii < size)
+    sel = np.flatnonzero(act)
+    if not sel.size:
         return out
     newl = np.broadcast_to(new, (c.n,) + out.shape[2:])
-    rows = np.arange(c.n)
-    out[rows[act], ii[act]] = newl[act]
+    out = np.ascontiguousarray(out)
+    flat = out.reshape((c.n * size,) + out.shape[2:])      # a view of out
+    flat[sel * size + ii[sel]] = newl[sel]
     return out
 
 
@@ -527,17 +556,19 @@ def compactor(c: Context, m: Mask) -> Compactor | None:
     """A Compactor when it pays off (sparse mask, big run, no tracer), else None."""
     if m is None or c.n < COMPACT_MIN_LANES or c.tracer is not None:
         return None
+    m = np.ascontiguousarray(m, dtype=bool)
     if c.quads and c.n % 4 == 0:
-        q = np.asarray(m).reshape(-1, 4).any(axis=1)
-        k = int(q.sum())
+        q = m.view(np.uint32) != 0                   # a quad's four bools as one word
+        k = int(np.count_nonzero(q))
         if k == 0 or k > COMPACT_FRACTION * (c.n // 4):
             return None
         idx = (np.flatnonzero(q)[:, None] * 4 + np.arange(4)).ravel()
     else:
-        idx = np.flatnonzero(m)
-        if len(idx) == 0 or len(idx) > COMPACT_FRACTION * c.n:
+        k = int(np.count_nonzero(m))
+        if k == 0 or k > COMPACT_FRACTION * c.n:
             return None
-    return Compactor(c, np.asarray(m), idx)
+        idx = np.flatnonzero(m)
+    return Compactor(c, m, idx)
 
 
 # ------------------------------------------------------------------ groupshared memory

@@ -22,9 +22,9 @@ from typing import Any
 import numpy as np
 
 from .errors import RuntimeShaderError
+from .structured import _parts, read_element, write_element
 from .structured import lanes as _lanes
 from .structured import ordered_store as _ordered_store
-from .structured import read_element, write_element
 
 _UINT_MAX = 0xFFFFFFFF
 
@@ -141,6 +141,16 @@ class RWStructuredBufferView(_Indexed):
         return _masked(v, ok)
 
     hlsl_Load = hlsl_load
+
+    def hlsl_load_member(self, c: Any, m: Any, index: Any, member: str) -> Any:
+        """``buf[index].member``: gathers that member only, not the whole record."""
+        if not len(self.data) or not self.data.dtype.names:
+            return self.hlsl_load(c, m, index)[member]
+        for n, ft, rm in _parts(self.data, self.element, False):
+            if "m_" + n == member:
+                i, ok = self._flat_index(index, c.n)
+                return _masked(read_element(self.data[n][i], ft, rm), ok)
+        return self.hlsl_load(c, m, index)[member]
 
     def hlsl_store(self, c: Any, m: Any, index: Any, value: Any) -> None:
         self._store(c, m, index, value, "store")
