@@ -101,3 +101,45 @@ def test_cli_names_an_unknown_lesson_and_lists_the_lessons(capsys):
     assert "no lesson '9.9'; the lessons are: 2.6" in capsys.readouterr().err
     assert main(["capture", "missing.py", "-o", "x.hlslcap"]) == 1
     assert "no such script: missing.py" in capsys.readouterr().err
+
+
+def test_a_trace_through_the_oit_resolve_shows_the_insertion_sorts_iterations():
+    """Appendix 9's resolve at a pixel where the three squares of lesson 4.5 overlap: the
+    list walk reads three nodes, the sort's `for k` runs its 15 iterations and its `while`
+    moves nodes, the sorted depths are far to near, and the traced colour is what the pipeline
+    blended into the pixel."""
+    les = tut.lesson("4.5")
+    w, h = 80, 60
+    images: dict = {}
+    cap = capture(lambda: images.update(les.render(width=w, height=h)))
+    resolve = [e.id for e in cap.events if e.call.startswith("draw")][-1]
+    x, y = w // 2, h // 2
+    pt = trace_pixel(cap, resolve, x, y)
+    f = next(fr for fr in pt.fragments if fr.covered and fr.trace is not None)
+    tr, lane = f.trace, f.lane
+    sort_steps = [s for s in tr.steps if s.function == "insertionSort" and s.active[lane]]
+    src = tr.shader.sources
+
+    def on(text: str) -> list:
+        return [s for s in sort_steps if text in (src.line(s.span.file, s.span.line) or "")]
+
+    # the list walk: three nodes read (one per square), then `index` is 0xffffffff
+    assert len(on("counter++")) == 3
+    # for (int k = 1; k < MAX_FRAGMENTS; k++): iterations 1..15, in order
+    ks = [s.iteration for s in on("for (int k = 1") if s.kind == "iteration"]
+    assert ks == list(range(1, 16))
+    # the while loop runs and moves nodes: sortedFragments[j] = sortedFragments[j - 1]
+    assert [s for s in on("while (sortedFragments[j - 1].depth < t.depth)") if s.kind == "iteration"]
+    moves = on("sortedFragments[j] = sortedFragments[j - 1];")
+    assert moves and all(wr.name == "sortedFragments" for s in moves for wr in s.writes)
+    # after the sort (the last step in insertionSort) the three depths are far to near
+    last = sort_steps[-1].index
+    d = [float(np.asarray(tr.evaluate(last, f"sortedFragments[{i}].depth"))[lane]) for i in range(3)]
+    assert d[0] >= d[1] >= d[2] > 0 and d[0] > d[2]
+    # the traced output is the colour the output merger blended (ONE / SRC_ALPHA) over the scene
+    out = np.asarray(tr.outputs["SV_TARGET0"])[lane]
+    assert f.outcome is not None and f.outcome.outcome == "written"
+    blend = f.outcome.targets[0].blend
+    assert blend is not None and np.allclose(blend.src, np.clip(out, 0, 1), atol=0, rtol=0)
+    final = images["oit"][y, x]
+    assert np.array_equal((np.asarray(f.outcome.targets[0].after[:3]) * 255 + 0.5).astype(np.uint8), final[:3])
