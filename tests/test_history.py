@@ -646,3 +646,51 @@ def test_a_full_frame_pass_attributes_accesses_of_a_lane_past_the_first_65536_la
     r = replay(cap)
     ids = next(o for o in r.objects.values() if getattr(o, "width", 0) == n and o.format.dxgi_name == "R32_UINT")
     assert int(ids.subresources[0][y, x].view(np.uint32)[0]) == add.returned
+
+
+def test_a_pixel_covered_by_two_overlapping_cubes_shows_a_fragment_of_each_cube_with_its_depth_test():
+    """Two of Example5's cubes (Sect. 2.10), the second smaller and nearer the camera, drawn
+    after the first: at a pixel both cover, the history holds both draws, each with its front
+    face and the face behind it, and every depth test is LESS on the values it shows."""
+    import hlslpy
+    from hlslpy.tutorial import rgba8
+    from hlslpy.xmath import (
+        XMMatrixMultiply,
+        XMMatrixRotationY,
+        XMMatrixScaling,
+        XMMatrixTranslation,
+    )
+
+    les = tut.lesson("2.10")
+    w, h = 80, 60
+    out: dict[str, np.ndarray] = {}
+
+    def two_cubes() -> None:
+        frame = les.helper("example5").create(les, w, h)             # CBUFFER0 holds cube 1's world
+        ps = frame.device.create_pixel_shader(hlslpy.compile(les.listing("ch2_10_ps_color"),
+                                                             profile="ps_5_0"))
+        frame.draw(ps)                                                 # clears, draws cube 1
+        near = XMMatrixMultiply(XMMatrixMultiply(XMMatrixScaling(0.5, 0.5, 0.5), XMMatrixRotationY(0.6)),
+                                XMMatrixTranslation(0.1, 0.1, 1.2))
+        frame.update_world(near)
+        frame.context.draw_indexed(36, 0, 0)                          # cube 2, in front of cube 1
+        out["image"] = rgba8(frame.back_buffer)
+
+    cap = capture(two_cubes)
+    x, y = w // 2, h // 2
+    ph = pixel_history(cap, x, y)
+    first, second = _draws(ph)
+    assert len(first.fragments) == 2 and len(second.fragments) == 2
+    for d in (first, second):
+        front, behind = sorted(d.fragments, key=lambda f: f.depth.fragment)
+        assert front.primitive != behind.primitive
+        assert front.outcome == "written" and behind.outcome == "depth test failed"
+        for f in d.fragments:
+            assert f.depth.func == "LESS" and f.depth.passed == (f.depth.fragment < f.depth.stored)
+    cube1_front = min(f.depth.fragment for f in first.fragments)
+    cube2_front = min(f.depth.fragment for f in second.fragments)
+    assert cube2_front < cube1_front                                  # the nearer cube wins the pixel
+    assert _final_rtv0(ph).raw[:3] == out["image"][y, x, :3].tobytes()
+    rt1 = next(t for t in first.texels if t.role == "RTV0")
+    rt2 = next(t for t in second.texels if t.role == "RTV0")
+    assert rt2.before.raw == rt1.after.raw != rt2.after.raw          # cube 2's face replaces cube 1's
