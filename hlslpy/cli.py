@@ -36,6 +36,19 @@ def _define(text: str) -> tuple[str, str]:
     return name, value or "1"
 
 
+def _lane_arg(text: str) -> int:
+    if text.strip().isdigit() and 0 <= int(text) <= 3:
+        return int(text)
+    raise argparse.ArgumentTypeError(f"invalid lane {text!r}: a quad has lanes 0-3 (0 top-left, 1 top-right, "
+                                     "2 bottom-left, 3 bottom-right)")
+
+
+def _positive(text: str) -> int:
+    if text.strip().isdigit() and int(text) > 0:
+        return int(text)
+    raise argparse.ArgumentTypeError(f"invalid count {text!r}: expected a positive integer")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="hlslpy", description="HLSL for learning Direct3D 11: compile, run, debug.")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
@@ -83,6 +96,11 @@ def build_parser() -> argparse.ArgumentParser:
     what.add_argument("--vertex", type=int, help="N: the vertex shader for the draw's vertex N (0..count-1)")
     what.add_argument("--primitive", type=int, help="N: the geometry shader for input primitive N (SV_PrimitiveID)")
     tp.add_argument("--instance", type=int, default=0, help="with --vertex/--primitive: the draw instance (0)")
+    tp.add_argument("--lane", type=_lane_arg, default=None, metavar="L",
+                    help="with --pixel: show lane L (0-3) of the pixel's quad, helpers included (default: the pixel's)")
+    tp.add_argument("--max-steps", type=_positive, default=2000, metavar="K",
+                    help="print at most K steps of each trace (2000), then say how many were left out")
+    tp.add_argument("--no-color", action="store_true", help="plain text (also when NO_COLOR is set or piped)")
     tp.add_argument("--json", action="store_true", help="the documented trace format")
     tp.add_argument("--size", default="800x600", help="a lesson's picture size, WIDTHxHEIGHT (800x600)")
     hp = sub.add_parser("history", help="every event of a captured frame that touched one pixel")
@@ -314,9 +332,13 @@ def _trace(args: argparse.Namespace) -> int:
     from .debug.capture import CaptureError
     from .debug.pixel import trace_pixel
 
-    out = _console(stderr=False)
+    out = _console(stderr=False, color=not args.no_color)
     err = _console(stderr=True)
     if args.vertex is not None or args.primitive is not None:
+        if args.lane is not None:
+            err.print("hlslpy trace: error: --lane goes with --pixel (a vertex or primitive is one lane)",
+                      markup=False)
+            return 2
         return _trace_vertex(args, out, err)
     if args.instance:
         err.print("hlslpy trace: error: --instance goes with --vertex or --primitive (a pixel's "
@@ -346,12 +368,22 @@ def _trace(args: argparse.Namespace) -> int:
     if not pt.fragments:
         out.print(f"event {event}: no pixel-shader invocation covers pixel ({x}, {y})")
         return 0
+    from .debug.trace_view import print_trace
+
+    qx, qy = x & ~1, y & ~1
     for k, f in enumerate(pt.fragments):
         fate = f" — {f.outcome.outcome}" if f.outcome is not None else ""
         out.print(f"[bold]fragment {k}[/bold]: primitive {f.primitive}, lane {f.lane} of its quad"
                   f"{'' if f.covered else ' (helper: not covered)'}{fate}")
+        lane = f.lane if args.lane is None else args.lane
+        if lane != f.lane and f.trace is not None:   # lanes TL, TR, BL, BR of the 2x2 quad (D3D11.3 16.2)
+            lx, ly = qx + (lane & 1), qy + (lane >> 1)
+            there = trace_pixel(cap, event, lx, ly).fragments     # one draw scissored to the quad
+            helper = not any(g.primitive == f.primitive and g.covered for g in there)
+            out.print(f"  as lane {lane} of the quad saw it: pixel ({lx}, {ly})"
+                      f"{', a helper (not covered by the primitive)' if helper else ''}", markup=False)
         if f.trace is not None:
-            _print_trace(out, f.trace, f.lane)
+            print_trace(out, f.trace, lane, args.max_steps)
     return 0
 
 
@@ -422,49 +454,6 @@ def _draw_of(args: argparse.Namespace) -> tuple[Any, int]:
     return cap, draws[-1]
 
 
-def _print_trace(out: Console, tr: Any, lane: int) -> None:
-    """The annotated source of one traced invocation: each executed line with the values it
-    wrote for ``lane`` (dimmed where the lane was inactive), emitted vertices, texture reads."""
-    from .debug.trace import _lane
-
-    for s_ in tr.steps:
-        if s_.span is None or s_.kind in ("enter", "leave"):
-            continue
-        text = (tr.shader.sources.line(s_.span.file, s_.span.line) or "").strip()
-        active = bool(s_.active[lane])
-        vals = ", ".join(f"{w.name} = {_fmt(_lane(w.after, lane))}" for w in s_.writes)
-        if s_.kind == "append" and s_.value is not None:
-            vals = f"emits {_fmt(_lane(s_.value, lane))}"
-        extra = f"  [{s_.kind}{' ' + str(s_.iteration) if s_.iteration else ''}]" if s_.kind != "step" else ""
-        line = f"{s_.span.line:4d}  {text}{extra}" + (f"   -> {vals}" if vals else "")
-        out.print(line, style=None if active else "dim", markup=False)
-        for fe in s_.fetches:
-            lf = fe.lanes[lane] if lane < len(fe.lanes) else None
-            if lf is not None and active:
-                out.print("        " + _fetch_text(fe, lf), markup=False)
-    if getattr(tr, "emitted", None) is not None:       # a GS invocation: its emitted vertices
-        n = next((len(v) for v in tr.outputs.values()), 0)
-        out.print(f"  emitted {n} vertices:", markup=False)
-        for i in range(n):
-            out.print(f"    {i}: " + ", ".join(f"{k2} = {_fmt(v[i])}" for k2, v in tr.outputs.items()), markup=False)
-        return
-    outs = {k2: _fmt(_lane(v, lane)) for k2, v in tr.outputs.items()}
-    out.print(f"  outputs: {outs}", markup=False)
-
-
-def _fetch_text(fe: Any, lf: Any) -> str:
-    lod = "" if lf.lod is None else f" lod {lf.lod:.4g} -> {lf.clamped_lod:.4g}"
-    mips = ", ".join(f"mip {m} x{w:.4g}" for m, w in lf.mips)
-    texels = " ".join(f"[{'face' if fe.dimension == 'cube' else 'slice'} {t.slice} mip {t.mip} ({t.x},{t.y}"
-                      f"{',' + str(t.z) if fe.dimension == '3d' else ''}) w {t.weight:.4g}"
-                      f"{' border' if t.border else ''}]" for t in lf.texels[:16])
-    more = f" ... {len(lf.texels) - 16} more" if len(lf.texels) > 16 else ""
-    probes = f" {lf.probes} probes" if lf.probes > 1 else ""
-    oob = " out of bounds: 0" if lf.out_of_bounds else ""
-    return (f"{fe.texture}.{fe.method} at {_fmt(lf.coords)}{lod}{probes}; {mips}{oob}; texels {texels}{more}"
-            f" -> {_fmt(lf.result)}")
-
-
 def _trace_vertex(args: argparse.Namespace, out: Console, err: Console) -> int:
     from . import tutorial as tut
     from .debug.capture import CaptureError
@@ -494,7 +483,9 @@ def _trace_vertex(args: argparse.Namespace, out: Console, err: Console) -> int:
     ins = {k: _fmt(_lane(v, 0)) for k, v in tr.inputs.items()} if args.vertex is not None else None
     if ins:
         out.print(f"  inputs (as the input assembler fetched them): {ins}", markup=False)
-    _print_trace(out, tr, 0)
+    from .debug.trace_view import print_trace
+
+    print_trace(out, tr, 0, args.max_steps)
     return 0
 
 
@@ -615,11 +606,14 @@ def _capture(args: argparse.Namespace) -> int:
     return 0
 
 
-def _console(stderr: bool) -> Console:
-    # Tables stay readable when the output is piped (no terminal width to follow).
-    c = Console(stderr=stderr, highlight=False, soft_wrap=True)
+def _console(stderr: bool, color: bool = True) -> Console:
+    """Colour on a terminal unless NO_COLOR is set (Rich reads it) or ``color`` is off; plain
+    text without escape codes when piped.  Tables stay readable when the output is piped (no
+    terminal width to follow)."""
+    kw: dict[str, Any] = {} if color else {"color_system": None}
+    c = Console(stderr=stderr, highlight=False, soft_wrap=True, **kw)
     if not c.is_terminal:
-        c = Console(stderr=stderr, highlight=False, soft_wrap=True, width=160)
+        c = Console(stderr=stderr, highlight=False, soft_wrap=True, width=160, **kw)
     return c
 
 
