@@ -80,12 +80,18 @@ def _element(v: Any, i: int) -> Any:
     return np.asarray(v)[i]
 
 
-def _same(a: Any, b: Any) -> bool:
-    if isinstance(a, dict) or isinstance(b, dict):
-        return isinstance(a, dict) and isinstance(b, dict) and a.keys() == b.keys() and all(
-            _same(a[k], b[k]) for k in a)
-    x, y = np.asarray(a), np.asarray(b)
-    return x.shape == y.shape and bool(np.array_equal(x, y, equal_nan=x.dtype.kind == "f"))
+def _changed(before: Any, after: Any, n: int) -> np.ndarray:
+    """Which of the ``n`` elements of an array value differ (NaN equals NaN), vectorized."""
+    if isinstance(after, dict):
+        out = np.zeros(n, bool)
+        for k, x in after.items():
+            out |= _changed(before.get(k) if isinstance(before, dict) else None, x, n)
+        return out
+    a, b = np.asarray(after), None if before is None else np.asarray(before)
+    if b is None or b.shape != a.shape:
+        return np.ones(n, bool)
+    same = (a == b) | ((a != a) & (b != b)) if a.dtype.kind == "f" else a == b
+    return ~same.reshape(n, -1).all(axis=1)
 
 
 def _length(v: Any) -> int:
@@ -133,7 +139,7 @@ def format_write(name: str, before: Any, after: Any, t: Type | None) -> str:
             return head
         changed = list(range(n))
     else:
-        changed = [i for i in range(n) if i >= _length(before) or not _same(_element(before, i), _element(after, i))]
+        changed = np.flatnonzero(_changed(before, after, n)).tolist()
     shown = "; ".join(f"[{i}] ← {format_value(_element(after, i), t.element)}" for i in changed[:4])
     more = f"; … {len(changed) - 4} more" if len(changed) > 4 else ""
     return head + (f"; {shown}{more}" if changed else "; unchanged")
@@ -199,16 +205,21 @@ class _View:
         lane = self.lane
         active = bool(np.asarray(s.active)[lane])
         if s.kind == "enter":
-            args = ", ".join(format_write(w.name, None, _lane(w.after, lane), self._type(w.var_id)) for w in s.writes)
-            return Text.assemble(("      " + "  " * max(s.depth, 0), ""), (f"{s.function}({args})", STYLES["header"]),
+            args = ", ".join(format_write(w.name, None, _lane(w.after, lane), self._type(w.var_id))
+                             for w in s.writes) if active else "…"
+            head = Text.assemble(("      " + "  " * max(s.depth, 0), ""), (f"{s.function}({args})", STYLES["header"]),
                                  (f"   line {s.span.line}", STYLES["lineno"]))
+            if not active:
+                head.append("   (inactive)", STYLES["note"])
+                head.stylize("dim")
+            return head
         if s.kind == "discard" and not active:
             return None                                  # the lane was not discarded there
         loop = self.margin(s)
         number, source = self.source(s.span, header=s.kind == "iteration")
         text = Text.assemble((f"{number:4d} ", STYLES["lineno"]), (f"{loop:>4} ", STYLES["loop"]),
                              "  " * max(s.depth - 1, 0))
-        text.append_text(highlight(source, self.structs))
+        text.append_text(highlight(source, self.structs) if active else Text(source))   # greyed: no colours
         note = self._note(s, active)
         if note is not None:
             text.append("   ")
@@ -287,5 +298,4 @@ def trace_rows(tr: ShaderTrace, lane: int, max_steps: int = MAX_STEPS) -> Iterat
 
 def print_trace(console: Any, tr: ShaderTrace, lane: int, max_steps: int = MAX_STEPS) -> None:
     """Print the annotated source of ``tr`` as lane ``lane`` saw it (see the module docstring)."""
-    for row in trace_rows(tr, lane, max_steps):
-        console.print(row)
+    console.print(Text("\n").join(trace_rows(tr, lane, max_steps)))   # one print: a third of the time
