@@ -63,7 +63,7 @@ def test_phong_trace_shows_the_lines_and_the_pixels_values(phong, capsys):
     f = trace_pixel(cap, draw, 380, 280).fragments[0]
     step = next(s for s in f.trace.steps if s.line == 18)
     n = format_value(_lane(step.writes[0].after, f.lane))
-    assert f"  18      float3 N = normalize(input.normal);   N = {n}" in out
+    assert f"  18       float3 N = normalize(input.normal);   N = {n}" in out
     assert "main(input = {position: (380.5, 280.5" in out
     rt = format_value(_lane(f.trace.outputs["SV_TARGET"], f.lane))
     assert f"return float4(ambient+diffuse+specular,1.0);   → {rt}" in out and f"SV_TARGET = {rt}" in out
@@ -87,7 +87,7 @@ def test_oit_resolve_shows_the_insertion_sort_iterations_and_the_final_colour(oi
     for_k = [ln.split()[1] for ln in lines if "for (int k = 1; k < MAX_FRAGMENTS; k++)" in ln and "↻" in ln]
     assert for_k[:4] == ["↻1", "↻2", "↻3", "↻4"] and len(for_k) == 15
     whiles = [ln.split()[1] for ln in lines if "while (sortedFragments[j - 1].depth < t.depth)" in ln]
-    assert whiles == ["↻1", "↻2"]
+    assert whiles == ["↻2.1", "↻2.2"]                        # inside the for loop's second iteration
     assert "→ taken" in out and "→ not taken" in out
     assert "sortedFragments = [16 × {…}]; [0] ← {packedColor: " in out
     f = trace_pixel(cap, draw, 400, 300).fragments[0]

@@ -196,8 +196,8 @@ class _View:
             while self.loops and (self.loops[-1][2] > s.depth or (
                     self.loops[-1][2] == s.depth and not _inside(s.span, self.loops[-1][0]))):
                 self.loops.pop()
-        here = [it for _, it, d in self.loops if d == s.depth]
-        return f"↻{here[-1]}" if here else ""
+        here = [str(it) for _, it, d in self.loops if d == s.depth]    # outer loops first: ↻2.1
+        return "↻" + ".".join(here) if here else ""
 
     def row(self, s: Step) -> Text | None:
         if s.span is None or s.kind == "leave":
@@ -207,7 +207,7 @@ class _View:
         if s.kind == "enter":
             args = ", ".join(format_write(w.name, None, _lane(w.after, lane), self._type(w.var_id))
                              for w in s.writes) if active else "…"
-            head = Text.assemble(("      " + "  " * max(s.depth, 0), ""), (f"{s.function}({args})", STYLES["header"]),
+            head = Text.assemble(("       " + "  " * max(s.depth, 0), ""), (f"{s.function}({args})", STYLES["header"]),
                                  (f"   line {s.span.line}", STYLES["lineno"]))
             if not active:
                 head.append("   (inactive)", STYLES["note"])
@@ -217,9 +217,16 @@ class _View:
             return None                                  # the lane was not discarded there
         loop = self.margin(s)
         number, source = self.source(s.span, header=s.kind == "iteration")
-        text = Text.assemble((f"{number:4d} ", STYLES["lineno"]), (f"{loop:>4} ", STYLES["loop"]),
+        text = Text.assemble((f"{number:4d} ", STYLES["lineno"]), (f"{loop:>5} ", STYLES["loop"]),
                              "  " * max(s.depth - 1, 0))
-        text.append_text(highlight(source, self.structs) if active else Text(source))   # greyed: no colours
+        code = highlight(source, self.structs) if active else Text(source)      # greyed: no colours
+        raw = self.sources.line(s.span.file, number) or ""
+        lo, hi = s.span.column - 1 - (len(raw) - len(raw.lstrip())), len(source)
+        if s.span.end_line == number:
+            hi = s.span.end_column - 1 - (len(raw) - len(raw.lstrip()))
+        if active and s.span.line == number and (lo > 0 or hi < len(source)):   # one statement of several
+            code.stylize("underline", max(lo, 0), max(hi, 0))
+        text.append_text(code)
         note = self._note(s, active)
         if note is not None:
             text.append("   ")
@@ -260,6 +267,12 @@ class _View:
         return out
 
 
+def _printed(s: Step, lane: int) -> bool:
+    """Whether ``s`` is a source row of the view (counted by ``max_steps``)."""
+    return s.span is not None and s.kind not in ("enter", "leave") and (
+        s.kind != "discard" or bool(np.asarray(s.active)[lane]))
+
+
 def trace_rows(tr: ShaderTrace, lane: int, max_steps: int = MAX_STEPS) -> Iterator[Text]:
     """The rows of :func:`print_trace`: the steps (at most ``max_steps`` source rows, then a note
     of how many were left out), the texture reads under their lines, the outputs."""
@@ -267,7 +280,7 @@ def trace_rows(tr: ShaderTrace, lane: int, max_steps: int = MAX_STEPS) -> Iterat
     shown = 0
     for i, s in enumerate(tr.steps):
         if shown >= max_steps:
-            left = sum(1 for t in tr.steps[i:] if t.span is not None and t.kind not in ("enter", "leave"))
+            left = sum(1 for t in tr.steps[i:] if _printed(t, lane))
             if left:
                 yield Text(f"  … {left} more steps not shown (--max-steps {max_steps}; raise it to see them)",
                            STYLES["note"])
@@ -282,7 +295,7 @@ def trace_rows(tr: ShaderTrace, lane: int, max_steps: int = MAX_STEPS) -> Iterat
             for fe in s.fetches:
                 lf = fe.lanes[lane] if lane < len(fe.lanes) else None
                 if lf is not None:
-                    yield Text("          " + "  " * max(s.depth - 1, 0) + fetch_text(fe, lf), STYLES["fetch"])
+                    yield Text("           " + "  " * max(s.depth - 1, 0) + fetch_text(fe, lf), STYLES["fetch"])
     if tr.truncated:
         yield Text("  the recording stopped early: the shader ran more steps than the tracer keeps", STYLES["note"])
     if getattr(tr, "emitted", None) is not None:       # a GS invocation: its emitted vertices
