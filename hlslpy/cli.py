@@ -371,6 +371,7 @@ def _trace(args: argparse.Namespace) -> int:
     from .debug.trace_view import print_trace
 
     qx, qy = x & ~1, y & ~1
+    there: list[Any] | None = None          # the fragments at lane --lane's pixel, to tell helpers
     for k, f in enumerate(pt.fragments):
         fate = f" — {f.outcome.outcome}" if f.outcome is not None else ""
         out.print(f"[bold]fragment {k}[/bold]: primitive {f.primitive}, lane {f.lane} of its quad"
@@ -378,7 +379,8 @@ def _trace(args: argparse.Namespace) -> int:
         lane = f.lane if args.lane is None else args.lane
         if lane != f.lane and f.trace is not None:   # lanes TL, TR, BL, BR of the 2x2 quad (D3D11.3 16.2)
             lx, ly = qx + (lane & 1), qy + (lane >> 1)
-            there = trace_pixel(cap, event, lx, ly).fragments     # one draw scissored to the quad
+            if there is None:
+                there = trace_pixel(cap, event, lx, ly).fragments     # one draw scissored to the quad
             helper = not any(g.primitive == f.primitive and g.covered for g in there)
             out.print(f"  as lane {lane} of the quad saw it: pixel ({lx}, {ly})"
                       f"{', a helper (not covered by the primitive)' if helper else ''}", markup=False)
