@@ -102,6 +102,9 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("script", help="a script that draws with hlslpy.create_device(), or a lesson id (3.3)")
     cp.add_argument("-o", "--out", required=True, help="capture file to write (.hlslcap)")
     cp.add_argument("--size", default="800x600", help="a lesson's picture size, WIDTHxHEIGHT (800x600)")
+    dp = sub.add_parser("debug", help="the terminal debugger: a frame's events, its picture, a pixel's trace")
+    dp.add_argument("source", help="a capture (.hlslcap), a Python scene script or a lesson id (3.3) to capture first")
+    dp.add_argument("--size", default="800x600", help="a lesson's picture size, WIDTHxHEIGHT (800x600)")
     return p
 
 
@@ -137,7 +140,17 @@ def _main(argv: Sequence[str] | None = None) -> int:
         return _history(args)
     if args.command == "mesh":
         return _mesh(args)
+    if args.command == "debug":
+        return _debug(args)
     return 2  # pragma: no cover - argparse rejects unknown commands
+
+
+def _debug(args: argparse.Namespace) -> int:
+    """The Textual debugger; it captures the source itself, in a worker, with a progress line."""
+    from tui.app import DebuggerApp
+
+    DebuggerApp(lambda: _load_capture(args.source, args.size), args.source).run()
+    return 0
 
 
 def _compile(args: argparse.Namespace) -> int:

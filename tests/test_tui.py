@@ -30,7 +30,7 @@ def test_trace_view_steps_through_the_phong_shader():
                 await pilot.press("n")
             step = tr.steps[app.index]
             assert step.line == 21 and step.writes[0].name == "diffuse"
-            table = app.query_one("#values")
+            table = app.trace_screen.query_one("#values")
             assert table.row_count == 1
             await pilot.press("p")
             assert tr.steps[app.index].line == 20
@@ -39,7 +39,213 @@ def test_trace_view_steps_through_the_phong_shader():
                 await pilot.press(ch if ch != " " else "space")
             await pilot.press("enter")
             assert app.watches == ["dot(N, L)"]
-            vars_table = app.query_one("#vars")
+            vars_table = app.trace_screen.query_one("#vars")
             assert any("watch: dot(N, L)" in str(vars_table.get_row_at(i)[0]) for i in range(vars_table.row_count))
 
     asyncio.run(run())
+
+
+# ---------------------------------------------------------------- the debugger on real lessons
+
+import contextlib  # noqa: E402
+import io  # noqa: E402
+
+import pytest  # noqa: E402
+from rich.console import Console  # noqa: E402
+
+from hlslpy.cli import _load_capture  # noqa: E402
+from hlslpy.debug.capture import replay  # noqa: E402
+from tui import DebuggerApp  # noqa: E402
+from tui.frame import Layout, target_after  # noqa: E402
+from tui.frame_view import FrameView  # noqa: E402
+from tui.history_view import HistoryScreen  # noqa: E402
+from tui.trace_view import TraceScreen, fmt  # noqa: E402
+
+SIZE = (120, 40)          # the terminal: the frame panel is 72 x 35 cells, a 64x48 picture is 1:1
+
+
+@pytest.fixture(scope="module")
+def cap33():
+    return _load_capture("3.3", "64x48")
+
+
+@pytest.fixture(scope="module")
+def cap26():
+    return _load_capture("2.6", "64x48")
+
+
+async def _until(pilot, cond, what: str, limit: float = 30.0) -> None:
+    """Let the workers run until ``cond()`` holds (bounded: a hang fails the test)."""
+    waited = 0.0
+    while not cond():
+        await pilot.pause(0.05)
+        waited += 0.05
+        assert waited < limit, f"timed out waiting for {what}: {pilot.app.status_text}"
+    await pilot.pause()                       # the loading indicator goes, focus settles
+
+
+@contextlib.asynccontextmanager
+async def _started(cap, name: str):
+    """The debugger on ``cap``, once its picture is shown: (app, pilot, frame panel)."""
+    app = DebuggerApp(lambda: cap, name)
+    async with app.run_test(size=SIZE) as pilot:
+        await _until(pilot, lambda: app.picture is not None, "the picture")
+        yield app, pilot, app.query_one("#frame", FrameView)
+
+
+def _cells(frame: FrameView, y: int) -> list[tuple[str, tuple[int, int, int], tuple[int, int, int]]]:
+    """(character, foreground RGB, background RGB) of each cell of a picture row."""
+    out = []
+    for seg in frame.render_line(y):
+        if seg.text == "▀":
+            fg, bg = seg.style.color.triplet, seg.style.bgcolor.triplet
+            out.append((seg.text, tuple(fg), tuple(bg)))
+    return out
+
+
+def test_layout_maps_cells_to_pixels_exactly_at_1_1_and_2_1():
+    lay = Layout.fit(64, 48, 72, 35)
+    assert lay.k == 1 and lay.pixel(5, 7, 0) == (5, 14) and lay.pixel(5, 7, 1) == (5, 15)
+    assert lay.cell(5, 15) == (5, 7, 1) and lay.pixel(64, 0) is None
+    lay2 = Layout.fit(160, 120, 112, 47)                   # hlslpy debug 3.3 --size 160x120
+    assert lay2.k == 2 and (lay2.cols, lay2.rows) == (80, 30)
+    assert lay2.pixel(10, 3, 1) == (20, 14) and lay2.cell(21, 15) == (10, 3, 1)
+    rgb = np.arange(160 * 120 * 3, dtype=np.uint32).reshape(120, 160, 3)
+    shown = lay2.shown(rgb)
+    for cx, cy, half in ((0, 0, 0), (79, 29, 1), (10, 3, 1)):
+        x, y = lay2.pixel(cx, cy, half)
+        assert (shown[2 * cy + half, cx] == rgb[y, x]).all()
+
+
+def test_debugger_shows_the_events_and_the_picture_of_3_3(cap33):
+    expected = target_after(replay(cap33))
+
+    async def run() -> None:
+        async with _started(cap33, "3.3") as (app, pilot, frame):
+            events = app.query_one("#events")
+            assert events.row_count == len(cap33.events) == 40
+            assert app.event_id == 39                         # the last draw is selected
+            draw_row = events.get_row_at(39)
+            assert "DrawIndexed(4800, 0, 0)" in str(draw_row[1]) and "yellow" in str(draw_row[1].style)
+            assert frame.layout_.k == 1
+            assert (app.picture.rgb == expected.rgb).all() and expected.rgb.max() > 100   # the sphere is lit
+            cx, cy, _ = frame.layout_.cell(*frame.cursor)
+            for y in range(24):                               # every cell's colours are the pixels
+                cells = _cells(frame, y)
+                assert len(cells) == 64
+                for x, (_, fg, bg) in enumerate(cells):
+                    if (x, y) == (cx, cy):
+                        continue                              # the cursor is drawn inverted
+                    assert fg == tuple(expected.rgb[2 * y, x]) and bg == tuple(expected.rgb[2 * y + 1, x])
+            assert "pixel (0, 0) = (0, 0, 0, 1)" in app.status_text
+            # an earlier event: after the first draw's Clear the target is black again
+            events.focus()
+            events.move_cursor(row=30)
+            await _until(pilot, lambda: app.event_id == 30 and not frame.loading, "the replay to 30")
+            assert app.picture.rgb[..., :3].max() == 0
+
+    asyncio.run(run())
+
+
+def test_clicking_the_sphere_traces_that_pixel_and_steps_through_phong(cap33):
+    async def run() -> None:
+        async with _started(cap33, "3.3") as (app, pilot, frame):
+            # cell (32, 12) of the panel (offset +1 for its border) shows pixel (32, 24)
+            assert frame.layout_.pixel(32, 12) == (32, 24)
+            await pilot.click("#frame", offset=(33, 13))
+            assert app.picked == (32, 24) and frame.cursor == (32, 24)
+            await _until(pilot, lambda: isinstance(app.screen, TraceScreen), "the trace view")
+            ts = app.screen
+            assert "pixel (32, 24)  event 39 DrawIndexed" in ts.title_text
+            assert ts.outcomes[ts.fragment].endswith("written")
+            tr = ts.trace
+            assert "app2_ps_phong" in tr.steps[ts.index].span.file
+            # the fragment's output is the picture's pixel (UNORM: within one code)
+            out = np.asarray(tr.outputs["SV_TARGET"])[tr.lane]
+            assert np.abs(out - app.picture.values[24, 32]).max() <= 1 / 255 + 1e-6
+            first_line = tr.steps[ts.index].line
+            await pilot.press("n")
+            await pilot.press("n")
+            assert tr.steps[ts.index].line != first_line
+            syn = ts.query_one("#source").content           # the listing, this step's line highlighted
+            assert "normalize(input.normal)" in syn.code and syn.highlight_lines == {tr.steps[ts.index].line}
+            await pilot.press("p", "p")
+            assert tr.steps[ts.index].line == first_line
+            # run to line 21 (diffuse), its value is shown
+            await pilot.press("l", "2", "1", "enter")
+            assert tr.steps[ts.index].line == 21
+            vals = ts.query_one("#values")
+            assert vals.row_count == 1 and str(vals.get_row_at(0)[0]) == "diffuse"
+            # a watch expression and a bad one (fxc's words)
+            await pilot.press("colon", *"dot(N,L)", "enter")
+            await pilot.press("colon", *"foo+1", "enter")
+            var = ts.query_one("#vars")
+            rows = {str(var.get_row_at(i)[0]): str(var.get_row_at(i)[1]) for i in range(var.row_count)}
+            want = float(np.asarray(tr.evaluate(ts.index, "dot(N,L)"))[tr.lane])
+            assert rows["watch: dot(N,L)"] == f"{want:.4g}"
+            assert "error X3004: undeclared identifier 'foo'" in rows["watch: foo+1"]
+            # next write of the selected variable (specular is written once, later)
+            names = [str(var.get_row_at(i)[0]) for i in range(var.row_count)]
+            var.focus()
+            var.move_cursor(row=names.index("L"))
+            await pilot.press("w")
+            assert "is not written again" in ts.message
+            # Esc back to the frame, h: the history lists the draw's fragment
+            await pilot.press("escape")
+            assert not isinstance(app.screen, TraceScreen)
+            await pilot.press("h")
+            await _until(pilot, lambda: isinstance(app.screen, HistoryScreen), "the history")
+            ph = app.screen.history
+            draws = [ev for ev in ph.events if ev.kind == "draw"]
+            assert [ev.id for ev in draws] == [29, 34, 39]
+            assert draws[-1].fragments[0].outcome == "written"
+            con = Console(width=200, record=True, file=io.StringIO())
+            con.print(app.screen.query_one("#history").content)
+            text = con.export_text()
+            assert "DrawIndexed(4800, 0, 0)" in text and "written" in text and "depth test failed" in text
+
+    asyncio.run(run())
+
+
+def test_arrow_keys_and_enter_pick_a_pixel_of_2_6(cap26):
+    async def run() -> None:
+        async with _started(cap26, "2.6") as (app, pilot, frame):
+            assert app.event_id == 23
+            assert app.focused is frame
+            await pilot.press(*["shift+right"] * 6, "shift+down", "right", "left")   # into the triangle
+            assert frame.cursor == (48, 8)
+            assert f"pixel (48, 8) = {fmt(app.picture.values[8, 48])}" in app.status_text
+            await pilot.press("enter")
+            await _until(pilot, lambda: isinstance(app.screen, TraceScreen) or "error" in app.status_text
+                         or "no draw" in app.status_text, "the trace")
+            assert isinstance(app.screen, TraceScreen), app.status_text
+            assert app.picked == (48, 8) and len(app.screen.traces) == 1
+            tr = app.screen.trace
+            out = np.asarray(tr.outputs["SV_TARGET"])[tr.lane]
+            assert np.abs(out - app.picture.values[8, 48]).max() <= 1 / 255 + 1e-6
+
+    asyncio.run(run())
+
+
+def test_a_pixel_no_draw_covers_and_a_bad_lesson_are_shown_in_the_app(cap33):
+    async def run() -> None:
+        async with _started(cap33, "3.3") as (app, pilot, frame):
+            await pilot.click("#frame", offset=(1, 1))          # pixel (0, 0): background
+            await _until(pilot, lambda: "no draw" in app.status_text, "the message")
+            assert "no draw up to event 39 covers pixel (0, 0)" in app.status_text
+            assert not isinstance(app.screen, TraceScreen)
+
+    asyncio.run(run())
+
+    from hlslpy import tutorial as tut
+
+    bad = DebuggerApp(lambda: _load_capture("9.99", "64x48"), "9.99")
+
+    async def run_bad() -> None:
+        async with bad.run_test(size=SIZE) as pilot:
+            await _until(pilot, lambda: "error" in bad.status_text, "the error")
+            with pytest.raises(tut.TutorialError) as e:
+                _load_capture("9.99", "64x48")
+            assert str(e.value).splitlines()[0] in bad.status_text
+
+    asyncio.run(run_bad())

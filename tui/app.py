@@ -1,0 +1,254 @@
+"""The debugger a student opens on a lesson: the frame's events, the picture after the selected
+event, and a pixel's shader trace and history.
+
+``DebuggerApp(load, name)`` calls ``load()`` (a capture: a lesson rendered now, a scene script
+or a .hlslcap) in a worker, lists its events, replays the capture up to the selected event
+(:func:`hlslpy.debug.capture.replay`) and shows render target 0.  Picking a pixel asks
+:func:`~hlslpy.debug.history.pixel_history` which draws touched it, traces the selected draw
+(or the last covering draw) with :func:`~hlslpy.debug.pixel.trace_pixel` and opens the trace.
+Replays and traces run in thread workers, so the UI stays responsive; errors are shown in the
+status line.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from typing import Any
+
+from rich.text import Text
+from textual.app import App, ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal
+from textual.widgets import DataTable, Footer, Header, Static
+
+from hlslpy.debug.capture import Capture, replay
+from hlslpy.debug.history import PixelHistory, call_label, pixel_history
+from hlslpy.debug.pixel import trace_pixel
+
+from .frame import Picture, target_after
+from .frame_view import FrameView
+from .history_view import HistoryScreen
+from .trace_view import TraceScreen, fmt
+
+#: hlslpy's compiler and pipeline are not thread-safe, and a superseded worker's thread runs on
+#: after Textual cancels it: every worker does its hlslpy work under this lock
+HLSLPY = threading.Lock()
+
+#: what a failing load, replay or trace may raise that the student should read, not a traceback
+ERRORS = (Exception,)
+
+
+def problem(e: BaseException) -> str:
+    """One line for the status bar (compile errors as fxc's first diagnostic)."""
+    from hlslpy.lang.diagnostics import CompileError
+
+    if isinstance(e, CompileError) and e.diagnostics:
+        return e.diagnostics[0].header()
+    text = str(e).strip().splitlines()
+    return f"error: {text[0] if text else type(e).__name__}"
+
+
+class DebuggerApp(App):
+    """Event list, frame and status; Enter/click traces a pixel, h its history, q quits."""
+
+    CSS_PATH = "app.tcss"
+    TITLE = "hlslpy debugger"
+    BINDINGS = [
+        Binding("h", "history", "history"),
+        Binding("tab", "focus_next", "events/frame", show=False),
+        Binding("q", "quit", "quit"),
+    ]
+
+    def __init__(self, load: Callable[[], Capture], name: str):
+        super().__init__()
+        self.load = load
+        self.source_name = name
+        self.capture: Capture | None = None
+        self.event_id: int | None = None
+        self.picture: Picture | None = None
+        self.picked: tuple[int, int] | None = None
+        self.history: PixelHistory | None = None
+        self.trace_screen: TraceScreen | None = None
+        self.status_text = ""
+        self._focus_frame = False
+
+    def compose(self) -> ComposeResult:
+        yield Header(show_clock=False)
+        with Horizontal(id="top"):
+            yield DataTable(id="events", cursor_type="row")
+            yield FrameView(id="frame")
+        yield Static(id="status")
+        yield Footer()
+
+    def on_mount(self) -> None:
+        self.sub_title = self.source_name
+        self.query_one("#events", DataTable).add_columns("id", "call")
+        self.query_one("#frame", FrameView).loading = True
+        self.set_status(f"capturing {self.source_name} ...")
+        self._load()
+
+    # ---------------------------------------------------------------- status
+    def set_status(self, text: str | Text) -> None:
+        self.status_text = str(text)
+        self.query_one("#status", Static).update(text)
+
+    def _pixel_status(self, x: int, y: int) -> None:
+        pic = self.picture
+        if pic is None or not (0 <= x < pic.width and 0 <= y < pic.height):
+            return
+        frame = self.query_one("#frame", FrameView)
+        lay = frame.layout_
+        scale = f"  1:{lay.k}" if lay is not None and lay.k > 1 else ""
+        ev = self.capture.events[self.event_id] if self.capture and self.event_id is not None else None
+        where = f"after event {ev.id} {call_label(ev.name, ev.args)}" if ev is not None else ""
+        self.set_status(f"pixel ({x}, {y}) = {fmt(pic.values[y, x])}   {pic.label} {where}{scale}"
+                        "   Enter/click: trace  h: history")
+
+    # ---------------------------------------------------------------- loading and replaying
+    def _background(self, group: str, job: Callable[[], Any], done: Callable[[Any], None],
+                    fail: Callable[[str], None]) -> None:
+        """Run ``job`` in a thread worker under HLSLPY, then ``done(result)`` or ``fail(text)``
+        on the UI thread (a new job of the group supersedes the running one)."""
+        def run() -> None:
+            try:
+                with HLSLPY:
+                    result = job()
+            except ERRORS as e:  # a bad lesson id, a failing script or capture, no covering draw
+                self.call_from_thread(fail, problem(e))
+                return
+            self.call_from_thread(done, result)
+
+        self.run_worker(run, thread=True, exclusive=True, group=group)
+
+    def _load(self) -> None:
+        self._background("load", self.load, self._loaded, self._failed)
+
+    def _failed(self, text: str) -> None:
+        frame = self.query_one("#frame", FrameView)
+        frame.loading = False
+        frame.show_picture(None, text)
+        self.set_status(Text(text, style="bold red"))
+
+    def _loaded(self, cap: Capture) -> None:
+        self.capture = cap
+        self._focus_frame = True                           # arrows move the pixel cursor first
+        table = self.query_one("#events", DataTable)
+        for ev in cap.events:
+            label = "  " * len(ev.group) + call_label(ev.name, ev.args)
+            draw = ev.call.startswith("draw") or ev.call == "dispatch"
+            table.add_row(str(ev.id), Text(label, style="bold yellow" if draw else "dim"), key=str(ev.id))
+        draws = [e.id for e in cap.events if e.call.startswith("draw")]
+        if not cap.events:
+            self._failed(f"{self.source_name}: the capture has no events")
+            return
+        table.move_cursor(row=draws[-1] if draws else len(cap.events) - 1)
+        self.select_event(draws[-1] if draws else len(cap.events) - 1)
+
+    def on_data_table_row_highlighted(self, event: DataTable.RowHighlighted) -> None:
+        table = event.data_table          # only the student's moves (not filling the table) replay
+        if table.id == "events" and table.has_focus and self.capture is not None and event.row_key.value is not None:
+            ev = int(event.row_key.value)
+            if ev != self.event_id:
+                self.select_event(ev)
+
+    def select_event(self, event_id: int) -> None:
+        self.event_id = event_id
+        self.history = None
+        frame = self.query_one("#frame", FrameView)
+        frame.loading = True
+        self.set_status(f"replaying up to event {event_id} ...")
+        self._replay(event_id)
+
+    def _replay(self, event_id: int) -> None:
+        def job() -> Picture | None:
+            if event_id != self.event_id:                  # superseded while waiting
+                return None
+            return target_after(replay(self.capture, until=event_id))
+
+        self._background("replay", job, lambda pic: self._show(event_id, pic), self._failed)
+
+    def _show(self, event_id: int, pic: Picture | None) -> None:
+        if event_id != self.event_id:
+            return
+        frame = self.query_one("#frame", FrameView)
+        frame.loading = False
+        self.picture = pic
+        if pic is None:
+            frame.show_picture(None, f"no render target is bound after event {event_id}")
+            self.set_status(f"event {event_id}: no render target bound")
+            return
+        frame.show_picture(pic)
+        if self._focus_frame:
+            self._focus_frame = False
+            self.call_after_refresh(frame.focus)
+        self._pixel_status(*frame.cursor)
+
+    # ---------------------------------------------------------------- picking
+    def on_frame_view_moved(self, message: FrameView.Moved) -> None:
+        self._pixel_status(message.x, message.y)
+
+    def on_frame_view_picked(self, message: FrameView.Picked) -> None:
+        self.pick(message.x, message.y)
+
+    def pick(self, x: int, y: int) -> None:
+        """Trace pixel (x, y) of the selected draw, or of the last draw up to the selected event
+        that covers it."""
+        if self.capture is None or self.event_id is None:
+            return
+        self.picked = (x, y)
+        self.set_status(f"tracing pixel ({x}, {y}) ...")
+        self.query_one("#frame", FrameView).loading = True
+        self._trace(x, y, self.event_id)
+
+    def _history_of(self, x: int, y: int, until: int) -> PixelHistory:
+        if self.history is None or (self.history.x, self.history.y) != (x, y):
+            self.history = pixel_history(self.capture, x, y, until=until)
+        return self.history
+
+    def _trace(self, x: int, y: int, until: int) -> None:
+        self._background("trace", lambda: self._trace_of(x, y, until), self._traced, self._trace_failed)
+
+    def _trace_of(self, x: int, y: int, until: int) -> Any:
+        """The selected draw's fragments at (x, y) if it touched the pixel, else the last
+        covering draw's (pixel_history says which draws did)."""
+        ph = self._history_of(x, y, until)
+        covering = [ev.id for ev in ph.events if ev.kind == "draw" and ev.fragments]
+        if not covering:
+            raise LookupError(f"no draw up to event {until} covers pixel ({x}, {y})")
+        draw = until if until in covering else covering[-1]
+        return trace_pixel(self.capture, draw, x, y)
+
+    def _trace_failed(self, text: str) -> None:
+        self.query_one("#frame", FrameView).loading = False
+        self.set_status(Text(text, style="bold red"))
+
+    def _traced(self, pt: Any) -> None:
+        self.query_one("#frame", FrameView).loading = False
+        frags = [f for f in pt.fragments if f.trace is not None]
+        if not frags:
+            self._trace_failed(f"event {pt.event}: no pixel-shader invocation covers pixel ({pt.x}, {pt.y}) "
+                               "(the draw has no pixel shader, or its fragments were clipped)")
+            return
+        ev = self.capture.events[pt.event]
+        title = f"pixel ({pt.x}, {pt.y})  event {ev.id} {call_label(ev.name, ev.args)}"
+        outcomes = [f"primitive {f.primitive}: {f.outcome.outcome}" if f.outcome else f"primitive {f.primitive}"
+                    for f in frags]
+        # the fragment the picture shows: the last one written (else the last one)
+        shown = max((k for k, f in enumerate(frags) if f.outcome is not None and f.outcome.outcome == "written"),
+                    default=len(frags) - 1)
+        self.trace_screen = TraceScreen([f.trace for f in frags], title, outcomes, start=shown)
+        self._pixel_status(pt.x, pt.y)
+        self.push_screen(self.trace_screen)
+
+    # ---------------------------------------------------------------- history
+    def action_history(self) -> None:
+        if self.capture is None or self.event_id is None:
+            return
+        x, y = self.picked if self.picked is not None else self.query_one("#frame", FrameView).cursor
+        self.set_status(f"pixel history of ({x}, {y}) ...")
+        self._history(x, y, self.event_id)
+
+    def _history(self, x: int, y: int, until: int) -> None:
+        self._background("history", lambda: self._history_of(x, y, until),
+                         lambda ph: self.push_screen(HistoryScreen(ph)), self._trace_failed)
