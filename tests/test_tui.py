@@ -52,6 +52,7 @@ import io  # noqa: E402
 
 import pytest  # noqa: E402
 from rich.console import Console  # noqa: E402
+from textual import events  # noqa: E402
 
 from hlslpy.cli import _load_capture  # noqa: E402
 from hlslpy.debug.capture import replay  # noqa: E402
@@ -152,6 +153,15 @@ def test_clicking_the_sphere_traces_that_pixel_and_steps_through_phong(cap33):
         async with _started(cap33, "3.3") as (app, pilot, frame):
             # cell (32, 12) of the panel (offset +1 for its border) shows pixel (32, 24)
             assert frame.layout_.pixel(32, 12) == (32, 24)
+            # a pointer in the cell's lower half (terminals that report pixel positions, mode
+            # 1016, which Textual enables) is the lower pixel: the cursor goes there
+            r = frame.region
+            frame.on_click(events.Click(frame, 33, 13.6, 0, 0, 1, False, False, False,
+                                        screen_x=r.x + 33, screen_y=r.y + 13.6))
+            assert frame.cursor == (32, 25)
+            await _until(pilot, lambda: isinstance(app.screen, TraceScreen), "the lower pixel's trace")
+            assert app.screen.title_text.startswith("pixel (32, 25)")
+            await pilot.press("escape")
             await pilot.click("#frame", offset=(33, 13))
             assert app.picked == (32, 24) and frame.cursor == (32, 24)
             await _until(pilot, lambda: isinstance(app.screen, TraceScreen), "the trace view")

@@ -253,8 +253,9 @@ class TraceScreen(Screen):
             n += 1
         if not lines:
             return None
+        half = max(6, (self.query_one("#source", Static).size.height - 1) // 2)   # fill the panel
         return Syntax("\n".join(lines), "hlsl", line_numbers=True, highlight_lines={span.line},
-                      line_range=(max(1, span.line - 12), span.line + 12))
+                      line_range=(max(1, span.line - half), span.line + half))
 
 
 class TraceApp(App):
