@@ -18,7 +18,7 @@ from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.screen import Screen
-from textual.widgets import DataTable, Footer, Header, Input, Static
+from textual.widgets import DataTable, Footer, Input, Static
 
 from hlslpy.debug.trace import ShaderTrace, _lane
 from hlslpy.lang.diagnostics import CompileError
@@ -94,7 +94,6 @@ class TraceScreen(Screen):
         return self.traces[self.fragment]
 
     def compose(self) -> ComposeResult:
-        yield Header(show_clock=False)
         yield Static(id="info")
         with Horizontal(id="main"):
             yield Static(id="source")
