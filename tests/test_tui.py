@@ -86,10 +86,10 @@ async def _until(pilot, cond, what: str, limit: float = 30.0) -> None:
 
 
 @contextlib.asynccontextmanager
-async def _started(cap, name: str):
+async def _started(cap, name: str, size: tuple[int, int] = SIZE):
     """The debugger on ``cap``, once its picture is shown: (app, pilot, frame panel)."""
     app = DebuggerApp(lambda: cap, name)
-    async with app.run_test(size=SIZE) as pilot:
+    async with app.run_test(size=size) as pilot:
         await _until(pilot, lambda: app.picture is not None, "the picture")
         yield app, pilot, app.query_one("#frame", FrameView)
 
@@ -112,10 +112,16 @@ def test_layout_maps_cells_to_pixels_exactly_at_1_1_and_2_1():
     assert lay2.k == 2 and (lay2.cols, lay2.rows) == (80, 30)
     assert lay2.pixel(10, 3, 1) == (20, 14) and lay2.cell(21, 15) == (10, 3, 1)
     rgb = np.arange(160 * 120 * 3, dtype=np.uint32).reshape(120, 160, 3)
-    shown = lay2.shown(rgb)
-    for cx, cy, half in ((0, 0, 0), (79, 29, 1), (10, 3, 1)):
-        x, y = lay2.pixel(cx, cy, half)
-        assert (shown[2 * cy + half, cx] == rgb[y, x]).all()
+    zoom = Layout.zoom(160, 120, 112, 47, 101, 77)          # 1:1 around pixel (101, 77)
+    assert zoom.k == 1 and (zoom.ox, zoom.oy) == (45, 26) and (zoom.cols, zoom.rows) == (112, 47)
+    assert zoom.pixel(*zoom.cell(101, 77)) == (101, 77) and zoom.cell(101, 77)[2] == 1
+    assert Layout.zoom(160, 120, 112, 47, 0, 119).oy == 26 and zoom.pixel(112, 0) is None
+    for lay in (lay2, zoom):
+        shown = lay.shown(rgb)
+        assert shown.shape[:2] == (2 * lay.rows, lay.cols)
+        for cx, cy, half in ((0, 0, 0), (lay.cols - 1, lay.rows - 1, 1), (10, 3, 1)):
+            x, y = lay.pixel(cx, cy, half)
+            assert (shown[2 * cy + half, cx] == rgb[y, x]).all()
 
 
 def test_debugger_shows_the_events_and_the_picture_of_3_3(cap33):
@@ -130,20 +136,50 @@ def test_debugger_shows_the_events_and_the_picture_of_3_3(cap33):
             assert "DrawIndexed(4800, 0, 0)" in str(draw_row[1]) and "yellow" in str(draw_row[1].style)
             assert frame.layout_.k == 1
             assert (app.picture.rgb == expected.rgb).all() and expected.rgb.max() > 100   # the sphere is lit
-            cx, cy, _ = frame.layout_.cell(*frame.cursor)
-            for y in range(24):                               # every cell's colours are the pixels
-                cells = _cells(frame, y)
-                assert len(cells) == 64
-                for x, (_, fg, bg) in enumerate(cells):
-                    if (x, y) == (cx, cy):
-                        continue                              # the cursor is drawn inverted
-                    assert fg == tuple(expected.rgb[2 * y, x]) and bg == tuple(expected.rgb[2 * y + 1, x])
+            assert (frame.layout_.cols, frame.layout_.rows) == (64, 24)
+            _assert_cells_show(frame, expected.rgb)           # every cell's colours are the pixels
             assert "pixel (0, 0) = (0, 0, 0, 1)" in app.status_text
             # an earlier event: after the first draw's Clear the target is black again
             events.focus()
             events.move_cursor(row=30)
             await _until(pilot, lambda: app.event_id == 30 and not frame.loading, "the replay to 30")
             assert app.picture.rgb[..., :3].max() == 0
+
+    asyncio.run(run())
+
+
+def _assert_cells_show(frame: FrameView, rgb: np.ndarray) -> None:
+    """Every picture cell's colours are the pixels the layout maps it to (but the cursor's)."""
+    lay = frame.layout_
+    cursor = lay.cell(*frame.cursor)[:2]
+    for cy in range(lay.rows):
+        cells = _cells(frame, cy)
+        assert len(cells) == lay.cols
+        for cx, (_, fg, bg) in enumerate(cells):
+            if (cx, cy) == cursor:
+                continue                                  # drawn inverted
+            assert fg == tuple(rgb[lay.pixel(cx, cy, 0)[::-1]])
+            bottom = lay.pixel(cx, cy, 1)
+            assert bg == (tuple(rgb[bottom[::-1]]) if bottom else (0, 0, 0))
+
+
+def test_a_160x120_frame_at_2_1_and_zoomed_1_1():
+    cap = _load_capture("3.3", "160x120")
+
+    async def run() -> None:
+        async with _started(cap, "3.3", size=(130, 40)) as (app, pilot, frame):
+            rgb = app.picture.rgb
+            assert frame.layout_.k == 2 and (frame.layout_.cols, frame.layout_.rows) == (80, 30)
+            _assert_cells_show(frame, rgb)
+            assert "1:2 (z: zoom 1:1)" in app.status_text
+            await pilot.press(*["shift+right"] * 5, *["shift+down"] * 3)
+            assert frame.cursor == (80, 48)                   # 8 shown pixels = 16 pixels a press
+            await pilot.press("z", "right", "down")
+            assert frame.zoomed and frame.layout_.k == 1 and frame.cursor == (81, 49)
+            lay = frame.layout_
+            assert (lay.ox, lay.oy) == (81 - lay.panel[0] // 2, 49 - lay.panel[1]) and lay.pixel(*lay.cell(81, 49)) == (81, 49)
+            _assert_cells_show(frame, rgb)
+            assert "pixel (81, 49)" in app.status_text and "zoom 1:1" in app.status_text
 
     asyncio.run(run())
 

@@ -99,7 +99,8 @@ class DebuggerApp(App):
             return
         frame = self.query_one("#frame", FrameView)
         lay = frame.layout_
-        scale = f"  1:{lay.k}" if lay is not None and lay.k > 1 else ""
+        scale = ("  zoom 1:1 (z: fit)" if frame.zoomed else
+                 f"  1:{lay.k} (z: zoom 1:1)" if lay is not None and lay.k > 1 else "")
         ev = self.capture.events[self.event_id] if self.capture and self.event_id is not None else None
         where = f"after event {ev.id} {call_label(ev.name, ev.args)}" if ev is not None else ""
         self.set_status(f"pixel ({x}, {y}) = {fmt(pic.values[y, x])}   {pic.label} {where}{scale}"

@@ -36,6 +36,7 @@ class FrameView(Widget, can_focus=True):
         Binding("shift+left", "move(-8, 0)", "cursor x8", show=False),
         Binding("shift+right", "move(8, 0)", "cursor x8", show=False),
         Binding("enter", "pick", "trace pixel"),
+        Binding("z", "zoom", "zoom 1:1"),
     ]
 
     cursor: reactive[tuple[int, int]] = reactive((0, 0))
@@ -58,6 +59,7 @@ class FrameView(Widget, can_focus=True):
         super().__init__(**kwargs)  # type: ignore[arg-type]
         self.picture: Picture | None = None
         self.message_text = "no picture yet"
+        self.zoomed = False
 
     # -- data
     def show_picture(self, picture: Picture | None, message: str = "") -> None:
@@ -72,7 +74,10 @@ class FrameView(Widget, can_focus=True):
     def layout_(self) -> Layout | None:
         if self.picture is None:
             return None
-        return Layout.fit(self.picture.width, self.picture.height, self.size.width, self.size.height)
+        w, h, cols, rows = self.picture.width, self.picture.height, self.size.width, self.size.height
+        if self.zoomed:
+            return Layout.zoom(w, h, cols, rows, *self.cursor)
+        return Layout.fit(w, h, cols, rows)
 
     # -- keys and mouse
     def action_move(self, dx: int, dy: int) -> None:
@@ -83,6 +88,12 @@ class FrameView(Widget, can_focus=True):
         x = min(max(x - x % lay.k + dx * lay.k, 0), lay.width - 1)
         y = min(max(y - y % lay.k + dy * lay.k, 0), lay.height - 1)
         self.cursor = (x - x % lay.k, y - y % lay.k)
+
+    def action_zoom(self) -> None:
+        """Toggle a 1:1 window around the cursor (at 1:k only every k-th pixel is reachable)."""
+        self.zoomed = not self.zoomed
+        self.refresh()
+        self.post_message(self.Moved(*self.cursor))
 
     def action_pick(self) -> None:
         if self.picture is not None:
