@@ -295,3 +295,44 @@ def test_a_pixel_no_draw_covers_and_a_bad_lesson_are_shown_in_the_app(cap33):
             assert str(e.value).splitlines()[0] in bad.status_text
 
     asyncio.run(run_bad())
+
+
+def test_the_trace_shows_the_texture_reads_of_a_step_in_2_9b():
+    cap = _load_capture("2.9b", "64x48")
+
+    async def run() -> None:
+        async with _started(cap, "2.9b") as (app, pilot, frame):
+            app.pick(32, 24)
+            await _until(pilot, lambda: isinstance(app.screen, TraceScreen), "the trace view")
+            ts = app.screen
+            tr = ts.trace
+            step = tr.steps[ts.index]
+            assert step.line == 13 and len(step.fetches) == 1      # the Sample of the listing
+            lf = step.fetches[0].lanes[tr.lane]
+            text = str(ts.query_one("#fetches").content)
+            assert text.startswith(f"Texture.Sample({fmt(lf.coords)}), lod {lf.lod:.4g}: texels mip ")
+            assert text.endswith(f"→ {fmt(lf.result)}")
+            # the sampled colour is what the pixel shows (within one UNORM code)
+            assert np.abs(np.asarray(lf.result) - app.picture.values[24, 32]).max() <= 1 / 255 + 1e-6
+            await pilot.press("n")
+            if not tr.steps[ts.index].fetches:
+                assert str(ts.query_one("#fetches").content) == "no texture reads in this step"
+
+    asyncio.run(run())
+
+
+def test_hlslpy_debug_runs_the_app_on_the_lesson_it_names(monkeypatch):
+    from hlslpy.cli import main
+
+    seen = {}
+
+    def run(self):                                   # instead of taking over the terminal
+        seen["name"] = self.source_name
+        seen["capture"] = self.load()
+
+    monkeypatch.setattr(DebuggerApp, "run", run)
+    assert main(["debug", "2.6", "--size", "32x24"]) == 0
+    cap = seen["capture"]
+    assert seen["name"] == "2.6" and any(e.call == "draw_indexed" for e in cap.events)
+    w = next(e for e in cap.events if e.call == "create_texture2d").args[0]["fields"]["width"]
+    assert w == 32

@@ -54,7 +54,7 @@ def fetch_text(fe: Any, lane: int) -> str:
     if lf is None:
         return f"{fe.texture}.{fe.method}: inactive for this lane"
     lod = "" if lf.lod is None else f", lod {lf.lod:.4g}"
-    texels = " ".join(f"({t.x},{t.y}) w{t.weight:.3g}" for t in lf.texels[:8])
+    texels = " ".join(f"mip {t.mip} ({t.x},{t.y}) w{t.weight:.3g}" for t in lf.texels[:8])
     more = f" +{len(lf.texels) - 8}" if len(lf.texels) > 8 else ""
     return f"{fe.texture}.{fe.method}({fmt(lf.coords)}){lod}: texels {texels}{more} → {fmt(lf.result)}"
 
@@ -111,7 +111,7 @@ class TraceScreen(Screen):
         self._first()
 
     def _first(self) -> None:
-        self.show(next((s.index for s in self.trace.steps if s.kind == "step"), 0))
+        self.show(next((s.index for s in self.trace.steps if s.kind not in ("enter", "leave")), 0))
 
     # -- actions
     def action_step(self, delta: int) -> None:
