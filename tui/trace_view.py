@@ -109,6 +109,15 @@ class TraceScreen(Screen):
         self.query_one("#vars", DataTable).add_columns("variable", "value (traced lane)")
         self.query_one("#prompt", Input).display = False
         self._first()
+        self.call_after_refresh(self._refill)
+
+    def on_resize(self) -> None:
+        self._refill()
+
+    def _refill(self) -> None:
+        """Show the current step again once the source panel has its size (more lines fit)."""
+        if self.trace.steps and self.is_mounted:
+            self.show(self.index)
 
     def _first(self) -> None:
         self.show(next((s.index for s in self.trace.steps if s.kind not in ("enter", "leave")), 0))
