@@ -137,3 +137,16 @@ def test_trace_command_prints_the_annotated_source(tmp_path, capsys):
     doc = json.loads(capsys.readouterr().out)
     assert doc["fragments"][0]["trace"]["steps"][-2]["kind"] == "return"
     assert main(["trace", str(path), "--pixel", "nope"]) == 2
+
+
+@pytest.mark.parametrize("target,call,name", [
+    ("device", "create_texture2d", "ID3D11Device::CreateTexture2D"),
+    ("context", "ia_set_vertex_buffers", "ID3D11DeviceContext::IASetVertexBuffers"),
+    ("context", "om_set_render_targets_and_unordered_access_views",
+     "ID3D11DeviceContext::OMSetRenderTargetsAndUnorderedAccessViews"),
+    ("context", "cs_set_unordered_access_views", "ID3D11DeviceContext::CSSetUnorderedAccessViews"),
+    ("context", "draw_indexed_instanced", "ID3D11DeviceContext::DrawIndexedInstanced"),
+])
+def test_events_carry_the_d3d11_method_names(target, call, name):
+    from hlslpy.debug.capture import Event
+    assert Event(0, target, call, [], {}).name == name

@@ -23,6 +23,7 @@ import enum
 import importlib
 import io
 import json
+import re
 import zipfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -52,8 +53,16 @@ class Event:
     @property
     def name(self) -> str:
         """The D3D11 name of the call (``DrawIndexed``)."""
-        return ("ID3D11Device::" if self.target == "device" else "ID3D11DeviceContext::") + \
-            "".join(w.capitalize() for w in self.call.split("_"))
+        words = self.call.split("_")
+        if words[0] in _STAGE_PREFIXES:                         # ia_set_... -> IASet...
+            words[0] = words[0].upper()
+        name = "".join(w if w.isupper() else w.capitalize() for w in words)
+        name = re.sub(r"(\d)d\b", r"\1D", name)                 # Texture2d -> Texture2D
+        return ("ID3D11Device::" if self.target == "device" else "ID3D11DeviceContext::") + name
+
+
+#: the pipeline-stage prefixes of D3D11 method names (IASetInputLayout, OMSetRenderTargets, ...)
+_STAGE_PREFIXES = frozenset({"ia", "vs", "hs", "ds", "gs", "so", "rs", "ps", "om", "cs"})
 
 
 class _Encoder:
