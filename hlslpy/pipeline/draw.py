@@ -188,7 +188,7 @@ class PipelineState:
     #: SOSetTargets: the stream-output buffers of slots 0..3
     so_targets: list[Buffer | None] = field(default_factory=lambda: [None] * SO_BUFFER_SLOT_COUNT)
     #: the debugger's pixel probe (hlslpy.debug.pixel): records the pixel-shader inputs of every
-    #: quad that covers one pixel, or its vertex probe (hlslpy.debug.vertex: ``vertex_stage``,
+    #: quad that covers one pixel (and with ``shade`` runs the PS for the draw), or its vertex probe (hlslpy.debug.vertex: ``vertex_stage``,
     #: ``geometry_stage``, ``geometry``): the VS/GS inputs and outputs; None in normal draws
     probe: Any = None
     #: the debugger's pixel history (hlslpy.debug.history): sees the fragments of one pixel
@@ -1504,13 +1504,20 @@ class _PixelStage:
                 val = block[:, 0] if a.shape == () else block.reshape((n,) + a.shape)
             inputs[e.semantic] = val
         probe = self.state.probe
+        outs = None
         if probe is not None:
             probe.record(self, fr, inputs, covered)
-        outs = self.shader.run(inputs, cbuffer_data=self.bindings.cbuffer_data,
-                               resources=self.bindings.resources, lanes=n, quads=True,
-                               live=covered if self.has_uavs else None,
-                               watch=None if self.state.history is None or not self.has_uavs
-                               else self.state.history.watch(fr, self.shader, self.bindings.resources))
+            if not self.has_uavs and hasattr(probe, "shade"):
+                # the pixel probe runs the quads traced and hands back their outputs, so the
+                # shader runs once per question (a PS with UAVs runs here: its accesses are
+                # ordered across the draw's quads and attributed by pixel history)
+                outs = probe.shade(self, inputs, n)
+        if outs is None:
+            outs = self.shader.run(inputs, cbuffer_data=self.bindings.cbuffer_data,
+                                   resources=self.bindings.resources, lanes=n, quads=True,
+                                   live=covered if self.has_uavs else None,
+                                   watch=None if self.state.history is None or not self.has_uavs
+                                   else self.state.history.watch(fr, self.shader, self.bindings.resources))
         colors: list[np.ndarray | None] = [None] * RENDER_TARGET_SLOTS
         depth = coverage = None
         for e in self.outputs:
