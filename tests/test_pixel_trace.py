@@ -10,9 +10,15 @@ from functools import cache
 import numpy as np
 import pytest
 
+import hlslpy
 from hlslpy import tutorial as tut
 from hlslpy.debug import pixel as P
 from hlslpy.debug.capture import Capture, capture, probe_draw
+from hlslpy.debug.trace import trace_run
+from hlslpy.pipeline.states import Filter, SamplerDesc
+from hlslpy.runtime import footprint as FP
+from hlslpy.runtime.resources import Sampler, TextureView
+from hlslpy.runtime.sampling import TextureData
 from hlslpy.shader import Shader
 
 W, H = 64, 48
@@ -86,3 +92,38 @@ def test_the_pixel_shader_runs_only_traced_when_every_quad_is_covered_at_the_pix
     pt = P.trace_pixel(cap, draw, x, y)
     assert all(f.covered for f in pt.fragments)
     assert runs == [True] * len(pt.fragments) and pt.traces
+
+
+_READS = """Texture2D t; SamplerState s; SamplerState aniso;
+float4 main(float2 uv : TEXCOORD0, float k : TEXCOORD1) : SV_Target {
+    float4 acc = 0;
+    [loop] for (int i = 0; i < 6; ++i)
+        acc += t.Sample(s, uv * (1.0 + i * k)) + t.Sample(aniso, uv * float2(1.0, 8.0 + i));
+    acc += t.SampleLevel(s, uv, k * 3.0) + t.SampleLevel(s, uv + 0.5, 0.25);
+    acc += t.SampleGrad(s, uv, float2(k, 0), float2(0, 0.5)) + t.SampleBias(s, uv, -1.0 + k);
+    acc += t.Load(int3(uv * 8.0, 1)) + t.Load(int3(9, 1, 0)) + t[uint2(uv * 16.0)];
+    return acc;
+}"""
+
+
+def test_footprints_resolved_in_batches_equal_those_resolved_one_read_at_a_time(monkeypatch):
+    """Every sampling step is per lane (D3D11.3 7.18): batching the reads of a trace by texture,
+    sampler and method changes no coordinate, LOD, mip or texel weight."""
+    data = TextureData.from_array(np.random.default_rng(3).random((32, 32, 4), dtype=np.float32), mips=6)
+    res = {"t": TextureView(data, name="t"), "s": Sampler(SamplerDesc(filter=Filter.MIN_MAG_MIP_LINEAR)),
+           "aniso": Sampler(SamplerDesc(filter=Filter.ANISOTROPIC, max_anisotropy=8))}
+    ps = hlslpy.compile(_READS, profile="ps_5_0")
+    uv = np.array([[0.1, 0.2], [0.13, 0.2], [0.1, 0.26], [0.13, 0.26]], np.float32)
+    k = np.array([0.1, 0.2, 0.3, 0.4], np.float32)
+
+    def reads() -> str:
+        tr = trace_run(ps, {"uv": uv, "k": k}, quads=True, resources=res)
+        fetches = [f.to_json() for s in tr.steps for f in s.fetches]
+        assert len(fetches) == 6 * 2 + 7 and all(all(ln is not None for ln in f["lanes"]) for f in fetches)
+        return json.dumps(fetches)
+
+    batched = reads()
+    real = FP.resolve
+    monkeypatch.setattr(FP, "resolve", lambda rs: [real([r]) for r in rs])
+    assert reads() == batched
+    assert '"probes": 1' in batched and any(f'"probes": {p}' in batched for p in range(2, 9))

@@ -6,7 +6,11 @@ the LOD (computed from the derivatives or given, then biased and clamped, D3D11.
 the mip levels with their weights (§7.18.10), and every texel with its filter weight
 (§7.18.7-7.18.9, §7.18.12 for cube corners), using the sampling engine's own steps so the
 footprint is exactly the one the filtered result came from.  The result itself is the value
-the shader received.  Normal (untraced) runs never come here.
+the shader received.  The recorder takes each read's recorded lanes as it happens
+(:func:`gather`) and computes the footprints when the trace is read (:func:`resolve`), reads of
+the same texture, sampler and method together: every step is per lane, so batching changes no
+bit, and a shader with many reads pays a few vectorized passes.  Normal (untraced) runs never
+come here.
 """
 
 from __future__ import annotations
@@ -97,11 +101,32 @@ def _floats(a: np.ndarray) -> Any:
     return [float(x) for x in np.asarray(a, np.float64).reshape(-1)] if np.ndim(a) else float(a)
 
 
-def footprint(view: Any, method: str, args: tuple, result: Any, lanes: np.ndarray,
-              active: np.ndarray, *, quads: bool) -> TextureFetch:
-    """The footprint of ``view.hlsl_<method>(c, m, *args)`` for the recorded ``lanes``."""
+@dataclass
+class PendingFetch:
+    """A read's recorded lanes, taken when the shader made it; its footprint is computed later,
+    together with the other reads of the run that share texture, sampler and method
+    (:func:`resolve`): one pass of the sampling engine's steps over all their lanes instead of
+    one per read (SSAO's 16 taps of a kernel cost one)."""
+
+    fetch: TextureFetch              # lanes filled in by resolve()
+    tex: Any = None
+    desc: Any = None
+    active: np.ndarray | None = None
+    result: np.ndarray | None = None
+    data: dict[str, np.ndarray | None] = field(default_factory=dict)   # lane-first, recorded lanes
+
+    def key(self) -> tuple:
+        """Reads with equal keys are resolved in one batch."""
+        shapes = tuple((k, None if v is None else (v.shape[1:], v.dtype.str)) for k, v in self.data.items())
+        return id(self.tex), id(self.desc), self.fetch.method, shapes
+
+
+def gather(view: Any, method: str, args: tuple, result: Any, lanes: np.ndarray,
+           active: np.ndarray, *, quads: bool) -> PendingFetch:
+    """The recorded lanes of ``view.hlsl_<method>(c, m, *args)``: coordinates, derivatives (quad
+    differences of the run's coordinates, as the sampler takes them), offsets, LOD arguments."""
     if not isinstance(view, TextureView):
-        return TextureFetch(method, getattr(view, "name", "?"), "?", None, [None] * len(lanes))
+        return PendingFetch(TextureFetch(method, getattr(view, "name", "?"), "?", None, [None] * len(lanes)))
     tex = view.data
     named = dict(zip(_ARGS[method], args, strict=False))
     base = S._BASE_DIMS[tex.dimension]
@@ -109,35 +134,72 @@ def footprint(view: Any, method: str, args: tuple, result: Any, lanes: np.ndarra
     sampler = named.get("sampler")
     desc = sampler.desc if isinstance(sampler, Sampler) else sampler
     res = _at(result, 1 if method not in ("SampleCmp", "SampleCmpLevelZero") else 0, lanes)
+    data: dict[str, np.ndarray | None]
     if method in ("Load", "load"):
         loc_rank = 0 if (method == "load" and tex.dimension == "1d" and not tex.is_array) else 1
-        loc = _at(named["location"], loc_rank, lanes)
-        per = _loads(tex, method, loc, named, lanes)
+        data = {"location": _at(named["location"], loc_rank, lanes), "sample": None, "offset": None}
+        if method == "Load" and tex.dimension == "2dms":     # Load(location, sample[, offset])
+            data["sample"] = _at(named.get("sample_or_offset"), 0, lanes)
+            data["offset"] = _at(named.get("offset"), 1, lanes)
+        elif method == "Load":
+            data["offset"] = _at(named.get("sample_or_offset"), 0 if base == 1 else 1, lanes)
     else:
         coords = _at(named["coords"], coord_rank, lanes)
-        grads: dict[str, np.ndarray | None] = {}
+        data = {"coords": coords, "ddx": None, "ddy": None}
         if method in ("Sample", "SampleBias", "SampleCmp"):
             full = np.asarray(named["coords"])
             if full.ndim > coord_rank and quads:
                 dx, dy = S.quad_derivatives(full)
-                grads = {"ddx": np.array(dx[lanes]), "ddy": np.array(dy[lanes])}
+                data["ddx"], data["ddy"] = np.array(dx[lanes]), np.array(dy[lanes])
             else:
-                z = np.zeros_like(coords)
-                grads = {"ddx": z, "ddy": z}
+                data["ddx"] = data["ddy"] = np.zeros_like(coords)
         elif method == "SampleGrad":
             d_rank = 0 if base == 1 else 1
-            grads = {"ddx": _at(named["ddx"], d_rank, lanes), "ddy": _at(named["ddy"], d_rank, lanes)}
-        off_rank = 0 if base == 1 else 1
-        per = _samples(tex, desc, method, coords, grads, named, off_rank, lanes)
-    out: list[LaneFetch | None] = []
-    for k in range(len(lanes)):
-        if not bool(active[k]) or per[k] is None:
-            out.append(None)
-            continue
-        f = per[k]
-        f.result = _floats(res[k]) if res is not None else []
-        out.append(f)
-    return TextureFetch(method, view.name, tex.dimension, None if desc is None else desc.filter.name, out)
+            data["ddx"], data["ddy"] = _at(named["ddx"], d_rank, lanes), _at(named["ddy"], d_rank, lanes)
+        data["offset"] = _at(named.get("offset"), 0 if base == 1 else 1, lanes)
+        data["lod"] = _at(named.get("lod"), 0, lanes) if method == "SampleLevel" else None
+        data["bias"] = _at(named.get("bias"), 0, lanes)
+        data["clamp"] = _at(named.get("clamp"), 0, lanes)
+    fetch = TextureFetch(method, view.name, tex.dimension, None if desc is None else desc.filter.name, [])
+    return PendingFetch(fetch, tex, desc, np.asarray(active, bool), res, data)
+
+
+def resolve(reads: list[PendingFetch]) -> None:
+    """Fill in the footprints of ``reads`` (see :class:`PendingFetch`), batched by key."""
+    groups: dict[tuple, list[PendingFetch]] = {}
+    for r in reads:
+        if r.tex is not None:
+            groups.setdefault(r.key(), []).append(r)
+    for group in groups.values():
+        first = group[0]
+        data = {k: None if v is None else np.concatenate([r.data[k] for r in group])
+                for k, v in first.data.items()}
+        if first.fetch.method in ("Load", "load"):
+            per = _loads(first.tex, first.fetch.method, data)
+        else:
+            per = _samples(first.tex, first.desc, first.fetch.method, data)
+        at = 0
+        for r in group:
+            assert r.active is not None
+            n = len(r.active)
+            lanes: list[LaneFetch | None] = []
+            for k in range(n):
+                f = per[at + k]
+                if not bool(r.active[k]) or f is None:
+                    lanes.append(None)
+                    continue
+                f.result = _floats(r.result[k]) if r.result is not None else []
+                lanes.append(f)
+            r.fetch.lanes = lanes
+            at += n
+
+
+def footprint(view: Any, method: str, args: tuple, result: Any, lanes: np.ndarray,
+              active: np.ndarray, *, quads: bool) -> TextureFetch:
+    """The footprint of ``view.hlsl_<method>(c, m, *args)`` for the recorded ``lanes``."""
+    read = gather(view, method, args, result, lanes, active, quads=quads)
+    resolve([read])
+    return read.fetch
 
 
 def _texel_of(tex: S.TextureData, idx: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -152,19 +214,18 @@ def _texel_of(tex: S.TextureData, idx: np.ndarray) -> tuple[np.ndarray, ...]:
     return sl, mip, local % w, (local // w) % h, local // (w * h)
 
 
-def _samples(tex: S.TextureData, desc: Any, method: str, coords: np.ndarray,
-             grads: dict[str, np.ndarray | None], named: dict[str, Any], off_rank: int,
-             lanes: np.ndarray) -> list[LaneFetch | None]:
+def _samples(tex: S.TextureData, desc: Any, method: str, data: dict[str, np.ndarray | None]
+             ) -> list[LaneFetch | None]:
     """Sample* footprints: the same _prepare / LOD / mip selection / taps as sampling._run."""
-    n = len(lanes)
+    coords = data["coords"]
+    assert coords is not None
+    n = len(coords)
     explicit = method in ("SampleLevel", "SampleCmpLevelZero")
-    lod_arg = _at(named.get("lod"), 0, lanes) if method == "SampleLevel" else (
+    lod_arg = data["lod"] if method == "SampleLevel" else (
         np.zeros(n, F32) if method == "SampleCmpLevelZero" else None)
-    prep = S._prepare(tex, coords, method, offset=_at(named.get("offset"), off_rank, lanes),
-                      ddx=None if explicit else grads.get("ddx"),
-                      ddy=None if explicit else grads.get("ddy"), lod=lod_arg,
-                      bias=_at(named.get("bias"), 0, lanes),
-                      min_lod_clamp=_at(named.get("clamp"), 0, lanes))
+    prep = S._prepare(tex, coords, method, offset=data["offset"],
+                      ddx=None if explicit else data["ddx"], ddy=None if explicit else data["ddy"],
+                      lod=lod_arg, bias=data["bias"], min_lod_clamp=data["clamp"])
     lod = S._lod_inputs(tex, desc, prep, method, explicit)
     _biased, clamped = S._clamp_lod(desc, lod.lod, prep.extra.get("bias"), prep.extra.get("min_lod_clamp"))
     f = desc.filter
@@ -214,29 +275,27 @@ def _samples(tex: S.TextureData, desc: Any, method: str, coords: np.ndarray,
     return per
 
 
-def _loads(tex: S.TextureData, method: str, loc: np.ndarray, named: dict[str, Any],
-           lanes: np.ndarray) -> list[LaneFetch | None]:
+def _loads(tex: S.TextureData, method: str, data: dict[str, np.ndarray | None]) -> list[LaneFetch | None]:
     """Load / ``t[i]``: one texel at an integer address (22.4.6), or out of bounds."""
-    n = len(lanes)
+    loc = np.asarray(data["location"]).astype(np.int64)
+    n = len(loc)
     base = S._BASE_DIMS[tex.dimension]
-    loc = np.asarray(loc).astype(np.int64).reshape(n, -1)
+    loc = loc.reshape(n, -1)
+    off = data["offset"]
     if method == "load":
         xyz, mip = loc[:, :base], np.zeros(n, np.int64)
         sl = loc[:, base] if loc.shape[1] > base else np.zeros(n, np.int64)
-        off = None
     elif tex.dimension == "2dms":            # Load(location, sample[, offset]): z is the sample
-        smp = _at(named.get("sample_or_offset"), 0, lanes)
+        smp = data["sample"]
         xyz = np.concatenate([loc[:, :base], np.asarray(smp if smp is not None else np.zeros(n), np.int64)
                               .reshape(n, 1)], axis=1)
         mip = np.zeros(n, np.int64)
         sl = loc[:, base] if loc.shape[1] > base else np.zeros(n, np.int64)
-        off = _at(named.get("offset"), 1, lanes)
         if off is not None:
             off = np.concatenate([np.asarray(off, np.int64).reshape(n, -1), np.zeros((n, 1), np.int64)], axis=1)
     else:
         xyz, mip = loc[:, :base], loc[:, -1]
         sl = loc[:, base] if loc.shape[1] > base + 1 else np.zeros(n, np.int64)
-        off = _at(named.get("sample_or_offset"), 0 if base == 1 else 1, lanes)
     if off is not None:
         xyz = xyz + np.asarray(off, np.int64).reshape(n, -1)
     out: list[LaneFetch | None] = []

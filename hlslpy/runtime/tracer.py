@@ -65,7 +65,8 @@ class Recorder:
 
     def __init__(self, lanes: list[int] | np.ndarray | None = None, limit: int = 200_000):
         self.lanes = None if lanes is None else np.asarray(lanes, dtype=np.int64)
-        self.events: list[TraceEvent] = []
+        self._events: list[TraceEvent] = []
+        self._pending: list[Any] = []     # footprint.PendingFetch of reads not yet resolved
         self.depth = 0
         self.n = 0
         self.limit = limit
@@ -82,11 +83,22 @@ class Recorder:
             return np.ones(len(self.lanes), bool)
         return np.array(np.asarray(m)[self.lanes])
 
-    def _add(self, ev: TraceEvent) -> None:
-        if len(self.events) >= self.limit:
+    @property
+    def events(self) -> list[TraceEvent]:
+        """The events so far; texture footprints are computed here, all reads at once."""
+        if self._pending:
+            from .footprint import resolve
+
+            resolve(self._pending)
+            self._pending = []
+        return self._events
+
+    def _add(self, ev: TraceEvent) -> bool:
+        if len(self._events) >= self.limit:
             self.truncated = True
-            return
-        self.events.append(ev)
+            return False
+        self._events.append(ev)
+        return True
 
     def _relevant(self, m: Any) -> bool:
         return m is None or bool(np.asarray(m)[self.lanes].any())
@@ -94,37 +106,39 @@ class Recorder:
     # -- the calls generated code makes
     def enter(self, fid: int, m: Any, params: tuple) -> None:
         """A function starts; ``params`` are (variable id, value) of its parameters."""
-        self._add(TraceEvent(len(self.events), "enter", fid, self.depth, self._active(m),
+        self._add(TraceEvent(len(self._events), "enter", fid, self.depth, self._active(m),
                              _writes(params, self.lanes, self.n)))
         self.depth += 1
 
     def leave(self, fid: int, m: Any) -> None:
         self.depth -= 1
-        self._add(TraceEvent(len(self.events), "leave", fid, self.depth, self._active(m)))
+        self._add(TraceEvent(len(self._events), "leave", fid, self.depth, self._active(m)))
 
     def step(self, sid: int, m: Any, writes: tuple) -> None:
-        self._add(TraceEvent(len(self.events), "step", sid, self.depth, self._active(m),
+        self._add(TraceEvent(len(self._events), "step", sid, self.depth, self._active(m),
                              _writes(writes, self.lanes, self.n)))
 
     def branch(self, sid: int, m: Any, taken: Any) -> None:
-        self._add(TraceEvent(len(self.events), "branch", sid, self.depth, self._active(m),
+        self._add(TraceEvent(len(self._events), "branch", sid, self.depth, self._active(m),
                              taken=self._active(taken)))
 
     def iteration(self, sid: int, m: Any, it: int) -> None:
-        self._add(TraceEvent(len(self.events), "iteration", sid, self.depth, self._active(m), value=it))
+        self._add(TraceEvent(len(self._events), "iteration", sid, self.depth, self._active(m), value=it))
 
     def event(self, sid: int, m: Any, kind: str, value: Any, rank: Any = None) -> None:
         """``return`` (its value), ``discard``, ``append`` (the emitted vertex), ``restart``;
         ``rank`` is the value's tinfo from codegen, so a uniform value is never taken for lanes."""
-        self._add(TraceEvent(len(self.events), kind, sid, self.depth, self._active(m),
+        self._add(TraceEvent(len(self._events), kind, sid, self.depth, self._active(m),
                              value=_pick(value, self.lanes, self.n, rank)))
 
     def fetch(self, c: Any, sid: int, m: Any, view: Any, method: str, args: tuple, result: Any) -> None:
-        """A texture read (Sample*, Load, ``t[i]``): its footprint for the recorded lanes
-        (coordinates, LOD, texels and weights), computed here so the fast path pays nothing."""
-        from .footprint import footprint
+        """A texture read (Sample*, Load, ``t[i]``): the recorded lanes of its arguments now, its
+        footprint (coordinates, LOD, texels and weights) when the events are read, batched with
+        the run's other reads (footprint.resolve), so the fast path pays nothing."""
+        from .footprint import gather
 
         assert self.lanes is not None
         active = self._active(m)
-        fp = footprint(view, method, args, result, self.lanes, active, quads=bool(c.quads))
-        self._add(TraceEvent(len(self.events), "fetch", sid, self.depth, active, value=fp))
+        read = gather(view, method, args, result, self.lanes, active, quads=bool(c.quads))
+        if self._add(TraceEvent(len(self._events), "fetch", sid, self.depth, active, value=read.fetch)):
+            self._pending.append(read)
