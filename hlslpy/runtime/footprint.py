@@ -22,6 +22,7 @@ import numpy as np
 
 from . import sampling as S
 from .resources import Sampler, TextureView
+from .tracer import recorded_lanes
 
 F32 = np.float32
 
@@ -89,12 +90,7 @@ class TextureFetch:
 
 def _at(v: Any, rank: int, lanes: np.ndarray) -> np.ndarray | None:
     """The recorded lanes of a runtime value (uniform when ``ndim == rank``), lane-first."""
-    if v is None:
-        return None
-    a = np.asarray(v)
-    if a.ndim > rank:
-        return np.array(a[lanes])
-    return np.array(np.broadcast_to(a, (len(lanes),) + a.shape))
+    return None if v is None else recorded_lanes(v, rank, lanes)
 
 
 def _floats(a: np.ndarray) -> Any:

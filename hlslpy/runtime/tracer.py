@@ -49,10 +49,18 @@ def _pick(v: Any, lanes: np.ndarray, n: int, rank: Any = None) -> Any:
         return None
     if not isinstance(rank, int):
         raise TypeError("a traced value needs its type's rank from codegen (tinfo)")
+    return recorded_lanes(v, rank, lanes)
+
+
+def recorded_lanes(v: Any, rank: int, lanes: np.ndarray) -> np.ndarray:
+    """A copy of ``lanes`` of a runtime value, lane-first (a uniform value, ``ndim == rank``,
+    repeated per lane).  ``take`` and a broadcasting store: a trace makes thousands of these."""
     a = np.asarray(v)
     if a.ndim > rank:
-        return np.array(a[lanes])
-    return np.array(np.broadcast_to(a, (len(lanes),) + a.shape))
+        return a.take(lanes, axis=0)
+    out = np.empty((len(lanes),) + a.shape, a.dtype)
+    out[...] = a
+    return out
 
 
 def _writes(items: tuple, lanes: np.ndarray, n: int) -> dict[int, Any]:
@@ -81,7 +89,7 @@ class Recorder:
         assert self.lanes is not None
         if m is None:
             return np.ones(len(self.lanes), bool)
-        return np.array(np.asarray(m)[self.lanes])
+        return np.asarray(m).take(self.lanes, axis=0)
 
     @property
     def events(self) -> list[TraceEvent]:
