@@ -4,7 +4,7 @@
 
 For each lesson: capture its render (not timed), find the pixels the last draw covers (a
 coverage probe on that draw, not timed), then time ``trace_pixel`` — the draw with the pixel
-probe, scissored to the pixel's quad, and the traced re-run of the quads — at a few of those
+probe, scissored to the pixel's quad, in which the quads at the pixel run traced — at a few of those
 pixels, spread over the draw's footprint: each pixel's time is the minimum of ``--repeat`` runs
 (the machine is shared; the minimum is the least disturbed figure), and the lesson's figure the
 median over its pixels.  The first question about a draw also replays the frame up to it
