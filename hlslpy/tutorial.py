@@ -169,7 +169,9 @@ class Lesson:
         from .shader import compile as compile_shader
 
         v = self.variant(name)
-        return compile_shader(v.text, filename=str(v.path), **options)
+        # the variant's #include lines are relative to the lesson folder, wherever hlslpy runs
+        dirs = [str(ROOT.parent / v.path.parent), *options.pop("include_dirs", ())]
+        return compile_shader(v.text, filename=str(v.path), include_dirs=dirs, **options)
 
     @property
     def text_path(self) -> Path:

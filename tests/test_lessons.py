@@ -143,3 +143,14 @@ def test_phong_as_printed_has_no_highlight_on_the_lit_side():
     assert img["phong_as_printed"][lit_side][..., 1].max() < 120     # no highlight: only the diffuse purple
     assert img["phong_as_printed"][rim][..., 1].max() > 130          # the grey crescent
     assert img["blinn_phong"][rim][..., 1].max() < 60
+
+
+def test_variants_with_includes_compile_from_any_working_directory(tmp_path, monkeypatch):
+    """A variant's #include "../x.fixed.hlsl" is relative to its lesson folder, not to where
+    hlslpy was started (4.2b's spot cone, 4.4c's PCF filters)."""
+    monkeypatch.chdir(tmp_path)
+    for lid in ("4.2b", "4.4c"):
+        les = tut.lesson(lid)
+        for name in les.variant_names():
+            if "#include" in les.variant(name).text:
+                assert les.compile_variant(name, profile="ps_5_0") is not None
