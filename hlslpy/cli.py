@@ -340,9 +340,6 @@ def _tutorial(args: argparse.Namespace) -> int:
 
 
 def _trace(args: argparse.Namespace) -> int:
-
-    from . import tutorial as tut
-    from .debug.capture import CaptureError
     from .debug.pixel import trace_pixel
 
     out = _console(stderr=False, color=not args.no_color)
@@ -361,16 +358,15 @@ def _trace(args: argparse.Namespace) -> int:
     if pixel is None:
         return 2
     x, y = pixel
-    try:
+
+    def run() -> tuple[Any, int, Any]:
         cap, event = _draw_of(args)
-        pt = trace_pixel(cap, event, x, y)
-    except CompileError as e:
-        for d in e.diagnostics:
-            _print_diag(err, d, e.sources)
-        return 1
-    except (CaptureError, OSError, tut.TutorialError) as e:
-        err.print(f"error: {e}", markup=False)
-        return 1
+        return cap, event, trace_pixel(cap, event, x, y)
+
+    got, rc = _guarded(err, run)
+    if rc:
+        return rc
+    cap, event, pt = got
     if args.json:
         print(json.dumps({"event": event, "pixel": [x, y],
                           "fragments": [{"primitive": f.primitive, "lane": f.lane, "covered": f.covered,
@@ -423,25 +419,16 @@ def _load_capture(source: str, size: str) -> Any:
 
 
 def _history(args: argparse.Namespace) -> int:
-    from . import tutorial as tut
-    from .debug.capture import CaptureError
     from .debug.history import pixel_history
-    from .pipeline.errors import PipelineError
 
     err = _console(stderr=True)
     pixel = _pixel_arg("history", args.pixel, err)
     if pixel is None:
         return 2
-    try:
-        cap = _load_capture(args.source, args.size)
-        ph = pixel_history(cap, pixel[0], pixel[1], until=args.event)
-    except CompileError as e:
-        for d in e.diagnostics:
-            _print_diag(err, d, e.sources)
-        return 1
-    except (CaptureError, OSError, PipelineError, tut.TutorialError) as e:
-        err.print(f"error: {e}", markup=False)
-        return 1
+    ph, rc = _guarded(err, lambda: pixel_history(_load_capture(args.source, args.size), pixel[0], pixel[1],
+                                                 until=args.event))
+    if rc:
+        return rc
     if args.json:
         print(json.dumps(ph.to_json(), indent=1))
         return 0
@@ -453,6 +440,23 @@ def _history(args: argparse.Namespace) -> int:
         return 0
     out.print(history_table(ph))
     return 0
+
+
+def _guarded(err: Console, fn: Any) -> tuple[Any, int]:
+    """``(fn(), 0)``, or ``(None, 1)`` after printing what went wrong: a compile error's
+    diagnostics, or the message of a capture, pipeline, lesson or file error (never a traceback)."""
+    from . import tutorial as tut
+    from .debug.capture import CaptureError
+    from .pipeline.errors import PipelineError
+
+    try:
+        return fn(), 0
+    except CompileError as e:
+        for d in e.diagnostics:
+            _print_diag(err, d, e.sources)
+    except (CaptureError, OSError, PipelineError, tut.TutorialError) as e:
+        err.print(f"error: {e}", markup=False)
+    return None, 1
 
 
 def _draw_of(args: argparse.Namespace) -> tuple[Any, int]:
@@ -470,26 +474,21 @@ def _draw_of(args: argparse.Namespace) -> tuple[Any, int]:
 
 
 def _trace_vertex(args: argparse.Namespace, out: Console, err: Console) -> int:
-    from . import tutorial as tut
-    from .debug.capture import CaptureError
     from .debug.trace import _lane
     from .debug.vertex import trace_primitive, trace_vertex
 
-    try:
+    def run() -> tuple[int, Any, str]:
         cap, event = _draw_of(args)
         if args.vertex is not None:
-            tr = trace_vertex(cap, event, args.vertex, args.instance)
-            head = f"[bold]vertex {args.vertex}[/bold], instance {args.instance} (event {event})"
-        else:
-            tr = trace_primitive(cap, event, args.primitive, args.instance)
-            head = f"[bold]primitive {args.primitive}[/bold], instance {args.instance} (event {event})"
-    except CompileError as e:
-        for d in e.diagnostics:
-            _print_diag(err, d, e.sources)
-        return 1
-    except (CaptureError, OSError, tut.TutorialError) as e:
-        err.print(f"error: {e}", markup=False)
-        return 1
+            return (event, trace_vertex(cap, event, args.vertex, args.instance),
+                    f"[bold]vertex {args.vertex}[/bold], instance {args.instance} (event {event})")
+        return (event, trace_primitive(cap, event, args.primitive, args.instance),
+                f"[bold]primitive {args.primitive}[/bold], instance {args.instance} (event {event})")
+
+    got, rc = _guarded(err, run)
+    if rc:
+        return rc
+    event, tr, head = got
     if args.json:
         what = {"vertex": args.vertex} if args.vertex is not None else {"primitive": args.primitive}
         print(json.dumps({"event": event, **what, "instance": args.instance, "trace": tr.to_json()}, indent=1))
@@ -507,8 +506,6 @@ def _trace_vertex(args: argparse.Namespace, out: Console, err: Console) -> int:
 def _mesh(args: argparse.Namespace) -> int:
     from rich.table import Table
 
-    from . import tutorial as tut
-    from .debug.capture import CaptureError
     from .debug.vertex import mesh_table
 
     out = _console(stderr=False)
@@ -516,16 +513,14 @@ def _mesh(args: argparse.Namespace) -> int:
     if args.limit is not None and args.limit < 0:
         err.print(f"hlslpy mesh: error: --limit {args.limit}: expected a count >= 0", markup=False)
         return 2
-    try:
+    def run() -> tuple[int, Any]:
         cap, event = _draw_of(args)
-        mt = mesh_table(cap, event)
-    except CompileError as e:
-        for d in e.diagnostics:
-            _print_diag(err, d, e.sources)
-        return 1
-    except (CaptureError, OSError, tut.TutorialError) as e:
-        err.print(f"error: {e}", markup=False)
-        return 1
+        return event, mesh_table(cap, event)
+
+    got, rc = _guarded(err, run)
+    if rc:
+        return rc
+    event, mt = got
     st = mt.vs if args.stage == "vs" else mt.gs
     if st is None:
         err.print(f"error: event {event} has no geometry shader bound; its vertices are the VS's (--stage vs)",
@@ -599,21 +594,17 @@ def _record(source: str, size: str) -> Any:
 
 
 def _capture(args: argparse.Namespace) -> int:
-    from . import tutorial as tut
-    from .debug.capture import CaptureError
 
     err = _console(stderr=True)
     script = args.script
-    try:
+    def run() -> Any:
         cap = _record(script, args.size)
         cap.save(args.out)
-    except CompileError as e:
-        for d in e.diagnostics:
-            _print_diag(err, d, e.sources)
-        return 1
-    except (CaptureError, OSError, tut.TutorialError) as e:
-        err.print(f"error: {e}", markup=False)
-        return 1
+        return cap
+
+    cap, rc = _guarded(err, run)
+    if rc:
+        return rc
     if not cap.events:
         err.print(f"error: {script} made no device calls (does it use hlslpy.create_device()?)", markup=False)
         return 1
