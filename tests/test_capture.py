@@ -146,6 +146,7 @@ def test_trace_command_prints_the_annotated_source(tmp_path, capsys):
      "ID3D11DeviceContext::OMSetRenderTargetsAndUnorderedAccessViews"),
     ("context", "cs_set_unordered_access_views", "ID3D11DeviceContext::CSSetUnorderedAccessViews"),
     ("context", "draw_indexed_instanced", "ID3D11DeviceContext::DrawIndexedInstanced"),
+    ("context", "_restore_contents", "ID3D11DeviceContext::Unmap"),    # what Map ... Unmap wrote
 ])
 def test_events_carry_the_d3d11_method_names(target, call, name):
     from hlslpy.debug.capture import Event

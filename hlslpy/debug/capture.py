@@ -53,6 +53,8 @@ class Event:
     @property
     def name(self) -> str:
         """The D3D11 name of the call (``DrawIndexed``)."""
+        if self.call == "_restore_contents":                    # Map/Unmap: the bytes written
+            return "ID3D11DeviceContext::Unmap"
         words = self.call.split("_")
         if words[0] in _STAGE_PREFIXES:                         # ia_set_... -> IASet...
             words[0] = words[0].upper()
