@@ -382,3 +382,23 @@ def test_load_footprints_name_the_texel_or_out_of_bounds():
     tr = trace_run(ps, {"p": np.zeros((4, 4), np.float32)}, quads=True, resources={"t": TextureView(ms)})
     (t,) = [f.lanes[0] for s in tr.steps for f in s.fetches][0].texels
     assert (t.x, t.y, t.z) == (3, 2, 2)
+
+
+def test_a_trace_holds_the_bound_constants_by_cbuffer_member_and_the_bound_resources():
+    """2.10's vertex shader reads CBUFFER0 (time0, vpmatrix, wmatrix) as Example5's Map/Unmap
+    wrote it (temp[0].x = time0 / 60 = the time in seconds; the world matrix a rotation);
+    2.9b's pixel shader has its texture and sampler bound."""
+    les = tut.lesson("2.10")
+    cap = capture(lambda: les.render(width=64, height=48, time=1.0))
+    tr = trace_vertex(cap, _last_draw(cap), 0)
+    cb = tr.constants()["CBUFFER0"]
+    assert set(cb) == {"time0", "vpmatrix", "wmatrix"}
+    assert np.float32(cb["time0"][0]) == np.float32(1.0)
+    w = np.asarray(cb["wmatrix"], np.float64)
+    assert np.allclose(w[:3, :3] @ w[:3, :3].T, np.eye(3), atol=1e-5) and not np.allclose(w, np.eye(4))
+    les = tut.lesson("2.9b")
+    cap = capture(lambda: les.render(width=64, height=48))
+    pt = trace_pixel(cap, _last_draw(cap), 32, 24)
+    res = next(f.trace for f in pt.fragments if f.trace is not None).resources()
+    assert set(res) == {"Texture", "SampleType"}
+    assert all(v is not None and type(v).__name__ != "_Unbound" for v in res.values())

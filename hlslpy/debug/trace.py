@@ -233,6 +233,29 @@ class ShaderTrace:
     _resources: dict[str, Any] | None = None
     _cbuffer_data: dict[str, bytes] | None = None
 
+    def _bound(self) -> Any:
+        """The globals the traced run saw: cbuffer members decoded through fxc's packing from
+        the bound buffers' bytes, uniforms and resource views (the same binding as the run)."""
+        from ..codegen.invoke import bind_globals
+
+        c = Context(n=1)
+        bind_globals(c, self.shader.program, self.shader.module, self._constants, self._resources,
+                     self._cbuffer_data)
+        return c.g
+
+    def constants(self) -> dict[str, dict[str, Any]]:
+        """The bound constants by constant buffer and member (``{"cbPerFrame": {"light": ...}}``),
+        each value as the shader reads it (numpy, the member's shape)."""
+        g = self._bound()
+        return {cb.name: {m.name: g.get(f"g_{m.name}") for m in cb.members}
+                for cb in self.shader.program.cbuffers}
+
+    def resources(self) -> dict[str, Any]:
+        """The resources and samplers the shader declares, by name, with what was bound to each
+        (a view, a sampler state, or an unbound marker)."""
+        g = self._bound()
+        return {v.name: g.get(f"g_{v.name}") for v in self.shader.program.globals if v.kind == "resource"}
+
     # ---------------------------------------------------------------- plain data
     def to_json(self) -> dict[str, Any]:
         """The documented trace format (lists and numbers only).
