@@ -3,16 +3,25 @@ event, and a pixel's shader trace and history.
 
 ``DebuggerApp(load, name)`` calls ``load()`` (a capture: a lesson rendered now, a scene script
 or a .hlslcap) in a worker, lists its events, replays the capture up to the selected event
-(:func:`hlslpy.debug.capture.replay`) and shows render target 0.  Picking a pixel asks
-:func:`~hlslpy.debug.history.pixel_history` which draws touched it, traces the selected draw
-(or the last covering draw) with :func:`~hlslpy.debug.pixel.trace_pixel` and opens the trace.
-Replays and traces run in thread workers, so the UI stays responsive; errors are shown in the
-status line.
+(:func:`hlslpy.debug.capture.replay`) and shows render target 0.  Picking a pixel traces the
+selected draw there with :func:`~hlslpy.debug.pixel.trace_pixel`; only when that draw did not
+touch the pixel (or the selected event is no draw) does
+:func:`~hlslpy.debug.history.pixel_history` say which earlier draw did.  ``m`` opens the
+selected draw's mesh table (:mod:`hlslpy.debug.vertex`); Enter on a row traces its vertex or
+its geometry-shader primitive in the same trace view.
+
+Repeated questions are cheap: the pictures of the last few events are kept, one history per
+pixel and event, and trace_pixel / trace_vertex keep the replayed state before their draw, so
+a second pixel or vertex of the same draw runs that draw only.  Replays and traces run in
+thread workers, so the UI stays responsive; the status line says how long each took, and
+errors are shown there.
 """
 
 from __future__ import annotations
 
 import threading
+import time
+from collections import OrderedDict
 from collections.abc import Callable
 from typing import Any
 
@@ -25,10 +34,12 @@ from textual.widgets import DataTable, Footer, Header, Static
 from hlslpy.debug.capture import Capture, replay
 from hlslpy.debug.history import PixelHistory, call_label, pixel_history
 from hlslpy.debug.pixel import trace_pixel
+from hlslpy.debug.vertex import MeshTable, mesh_table, trace_primitive, trace_vertex
 
 from .frame import Picture, target_after
 from .frame_view import FrameView
 from .history_view import HistoryScreen
+from .mesh_view import MeshScreen
 from .trace_view import TraceScreen, fmt
 
 #: hlslpy's compiler and pipeline are not thread-safe, and a superseded worker's thread runs on
@@ -37,6 +48,9 @@ HLSLPY = threading.Lock()
 
 #: what a failing load, replay or trace may raise that the student should read, not a traceback
 ERRORS = (Exception,)
+
+#: pictures kept (moving up and down the event list shows them again without a replay)
+PICTURES = 8
 
 
 def problem(e: BaseException) -> str:
@@ -56,6 +70,7 @@ class DebuggerApp(App):
     TITLE = "hlslpy debugger"
     BINDINGS = [
         Binding("h", "history", "history"),
+        Binding("m", "mesh", "mesh"),
         Binding("tab", "focus_next", "events/frame", show=False),
         Binding("q", "quit", "quit"),
     ]
@@ -68,9 +83,14 @@ class DebuggerApp(App):
         self.event_id: int | None = None
         self.picture: Picture | None = None
         self.picked: tuple[int, int] | None = None
-        self.history: PixelHistory | None = None
+        self.histories: OrderedDict[tuple[int, int, int], PixelHistory] = OrderedDict()
+        self.pictures: OrderedDict[int, Picture | None] = OrderedDict()
         self.trace_screen: TraceScreen | None = None
+        self.mesh_screen: MeshScreen | None = None
         self.status_text = ""
+        self.took = 0.0
+        self.last_took = ""
+        self.replayed = False
         self._focus_frame = False
 
     def compose(self) -> ComposeResult:
@@ -93,6 +113,11 @@ class DebuggerApp(App):
         self.status_text = str(text)
         self.query_one("#status", Static).update(text)
 
+    @property
+    def timing(self) -> str:
+        """The last question's cost for the status line ("  traced in 0.31 s")."""
+        return f"  {self.last_took}" if self.last_took else ""
+
     def _pixel_status(self, x: int, y: int) -> None:
         pic = self.picture
         if pic is None or not (0 <= x < pic.width and 0 <= y < pic.height):
@@ -104,23 +129,30 @@ class DebuggerApp(App):
         ev = self.capture.events[self.event_id] if self.capture and self.event_id is not None else None
         where = f"after event {ev.id} {call_label(ev.name, ev.args)}" if ev is not None else ""
         self.set_status(f"pixel ({x}, {y}) = {fmt(pic.values[y, x])}   {pic.label} {where}{scale}"
-                        "   Enter/click: trace  h: history")
+                        f"   Enter/click: trace  h: history  m: mesh{self.timing}")
 
     # ---------------------------------------------------------------- loading and replaying
     def _background(self, group: str, job: Callable[[], Any], done: Callable[[Any], None],
                     fail: Callable[[str], None]) -> None:
         """Run ``job`` in a thread worker under HLSLPY, then ``done(result)`` or ``fail(text)``
-        on the UI thread (a new job of the group supersedes the running one)."""
+        on the UI thread (a new job of the group supersedes the running one); ``self.took``
+        is then the job's time in seconds."""
         def run() -> None:
             try:
                 with HLSLPY:
+                    t0 = time.perf_counter()
                     result = job()
+                    took = time.perf_counter() - t0
             except ERRORS as e:  # a bad lesson id, a failing script or capture, no covering draw
                 self.call_from_thread(fail, problem(e))
                 return
-            self.call_from_thread(done, result)
+            self.call_from_thread(self._done, done, result, took)
 
         self.run_worker(run, thread=True, exclusive=True, group=group)
+
+    def _done(self, done: Callable[[Any], None], result: Any, took: float) -> None:
+        self.took = took
+        done(result)
 
     def _load(self) -> None:
         self._background("load", self.load, self._loaded, self._failed)
@@ -155,23 +187,37 @@ class DebuggerApp(App):
 
     def select_event(self, event_id: int) -> None:
         self.event_id = event_id
-        self.history = None
+        if event_id in self.pictures:                      # shown before: no replay
+            self.pictures.move_to_end(event_id)
+            self.took = 0.0
+            self._show(event_id, self.pictures[event_id], replayed=False)
+            return
         frame = self.query_one("#frame", FrameView)
         frame.loading = True
         self.set_status(f"replaying up to event {event_id} ...")
         self._replay(event_id)
 
     def _replay(self, event_id: int) -> None:
-        def job() -> Picture | None:
+        def job() -> tuple[bool, Picture | None]:
             if event_id != self.event_id:                  # superseded while waiting
-                return None
-            return target_after(replay(self.capture, until=event_id))
+                return False, None
+            return True, target_after(replay(self.capture, until=event_id))
 
-        self._background("replay", job, lambda pic: self._show(event_id, pic), self._failed)
+        self._background("replay", job, lambda res: self._replayed(event_id, *res), self._failed)
 
-    def _show(self, event_id: int, pic: Picture | None) -> None:
+    def _replayed(self, event_id: int, ran: bool, pic: Picture | None) -> None:
+        if not ran:
+            return
+        self.pictures[event_id] = pic
+        self.pictures.move_to_end(event_id)
+        while len(self.pictures) > PICTURES:
+            self.pictures.popitem(last=False)
+        self._show(event_id, pic)
+
+    def _show(self, event_id: int, pic: Picture | None, replayed: bool = True) -> None:
         if event_id != self.event_id:
             return
+        self.replayed = replayed
         frame = self.query_one("#frame", FrameView)
         frame.loading = False
         self.picture = pic
@@ -180,6 +226,7 @@ class DebuggerApp(App):
             self.set_status(f"event {event_id}: no render target bound")
             return
         frame.show_picture(pic)
+        self.last_took = f"replayed in {self.took:.2f} s" if replayed else "picture kept (no replay)"
         if self._focus_frame:
             self._focus_frame = False
             self.call_after_refresh(frame.focus)
@@ -203,16 +250,27 @@ class DebuggerApp(App):
         self._trace(x, y, self.event_id)
 
     def _history_of(self, x: int, y: int, until: int) -> PixelHistory:
-        if self.history is None or (self.history.x, self.history.y) != (x, y):
-            self.history = pixel_history(self.capture, x, y, until=until)
-        return self.history
+        """One history per pixel and event (a few kept): asked again, it is not replayed."""
+        key = (x, y, until)
+        if key not in self.histories:
+            self.histories[key] = pixel_history(self.capture, x, y, until=until)
+            while len(self.histories) > PICTURES:
+                self.histories.popitem(last=False)
+        self.histories.move_to_end(key)
+        return self.histories[key]
 
     def _trace(self, x: int, y: int, until: int) -> None:
         self._background("trace", lambda: self._trace_of(x, y, until), self._traced, self._trace_failed)
 
     def _trace_of(self, x: int, y: int, until: int) -> Any:
         """The selected draw's fragments at (x, y) if it touched the pixel, else the last
-        covering draw's (pixel_history says which draws did)."""
+        covering draw's (pixel_history says which draws did).  The selected draw is traced
+        first: its fragments are the ones the history would name, and a second pixel of the
+        same draw then costs one draw, not a replay of the frame."""
+        if self.capture.events[until].call.startswith("draw"):
+            pt = trace_pixel(self.capture, until, x, y)
+            if pt.fragments:
+                return pt
         ph = self._history_of(x, y, until)
         covering = [ev.id for ev in ph.events if ev.kind == "draw" and ev.fragments]
         if not covering:
@@ -238,7 +296,9 @@ class DebuggerApp(App):
         # the fragment the picture shows: the last one written (else the last one)
         shown = max((k for k, f in enumerate(frags) if f.outcome is not None and f.outcome.outcome == "written"),
                     default=len(frags) - 1)
-        self.trace_screen = TraceScreen([f.trace for f in frags], title, outcomes, start=shown)
+        self.last_took = f"traced in {self.took:.2f} s"
+        self.trace_screen = TraceScreen([f.trace for f in frags], f"{title}  {self.last_took}", outcomes,
+                                        start=shown)
         self._pixel_status(pt.x, pt.y)
         self.push_screen(self.trace_screen)
 
@@ -251,5 +311,63 @@ class DebuggerApp(App):
         self._history(x, y, self.event_id)
 
     def _history(self, x: int, y: int, until: int) -> None:
-        self._background("history", lambda: self._history_of(x, y, until),
-                         lambda ph: self.push_screen(HistoryScreen(ph)), self._trace_failed)
+        self._background("history", lambda: self._history_of(x, y, until), self._history_shown,
+                         self._trace_failed)
+
+    def _history_shown(self, ph: PixelHistory) -> None:
+        self.last_took = f"history in {self.took:.2f} s"
+        self.set_status(f"pixel history of ({ph.x}, {ph.y}){self.timing}")
+        self.push_screen(HistoryScreen(ph))
+
+    # ---------------------------------------------------------------- mesh and vertex traces
+    def action_mesh(self) -> None:
+        """The selected draw's mesh table (VS and GS vertices)."""
+        if self.capture is None or self.event_id is None:
+            return
+        ev = self.capture.events[self.event_id]
+        if not ev.call.startswith("draw"):
+            self.set_status(Text(f"event {ev.id} is {call_label(ev.name, ev.args)}, not a draw: "
+                                 "select a Draw* event for its mesh", style="bold red"))
+            return
+        self.set_status(f"mesh of event {ev.id} ...")
+        event_id = ev.id
+        self._background("mesh", lambda: mesh_table(self.capture, event_id), self._mesh_shown, self._trace_failed)
+
+    def _mesh_shown(self, mesh: MeshTable) -> None:
+        ev = self.capture.events[mesh.event]
+        self.last_took = f"mesh in {self.took:.2f} s"
+        self.mesh_screen = MeshScreen(mesh, f"event {ev.id} {call_label(ev.name, ev.args)}")
+        self.mesh_screen.note(self.last_took)
+        self.set_status(f"mesh of event {ev.id}{self.timing}")
+        self.push_screen(self.mesh_screen)
+
+    def on_mesh_screen_open(self, message: MeshScreen.Open) -> None:
+        mesh, cols = message.mesh, (message.mesh.gs if message.stage == "gs" else message.mesh.vs).columns
+        r = message.row
+        inst = int(cols["instance"][r])
+        ev = self.capture.events[mesh.event]
+        if message.stage == "vs":
+            vert = int(cols["vertex"][r])
+            title = f"vertex {vert} instance {inst}  event {ev.id} {call_label(ev.name, ev.args)}"
+            job = lambda: trace_vertex(self.capture, mesh.event, vert, inst)  # noqa: E731
+        else:
+            prim = int(cols["primitive"][r])
+            gsi = int(cols["gs_instance"][r]) if "gs_instance" in cols else 0
+            title = (f"primitive {prim} instance {inst}{f' GS instance {gsi}' if 'gs_instance' in cols else ''}"
+                     f"  event {ev.id} {call_label(ev.name, ev.args)}")
+            job = lambda: trace_primitive(self.capture, mesh.event, prim, inst, gsi)  # noqa: E731
+        if self.mesh_screen is not None:
+            self.mesh_screen.note("tracing ...")
+        self._background("trace", job, lambda tr: self._shader_traced(tr, title), self._mesh_failed)
+
+    def _mesh_failed(self, text: str) -> None:
+        if self.mesh_screen is not None:
+            self.mesh_screen.note(text)
+        self._trace_failed(text)
+
+    def _shader_traced(self, tr: Any, title: str) -> None:
+        self.last_took = f"traced in {self.took:.2f} s"
+        if self.mesh_screen is not None:
+            self.mesh_screen.note(self.last_took)
+        self.trace_screen = TraceScreen([tr], f"{title}  {self.last_took}")
+        self.push_screen(self.trace_screen)
