@@ -336,3 +336,148 @@ def test_hlslpy_debug_runs_the_app_on_the_lesson_it_names(monkeypatch):
     assert seen["name"] == "2.6" and any(e.call == "draw_indexed" for e in cap.events)
     w = next(e for e in cap.events if e.call == "create_texture2d").args[0]["fields"]["width"]
     assert w == 32
+
+
+# ---------------------------------------------------------------- cheap repeated questions, the mesh view
+
+from textual.widgets import DataTable  # noqa: E402
+
+import hlslpy.debug.capture as capture_mod  # noqa: E402
+from hlslpy.debug.vertex import mesh_table  # noqa: E402
+from tui.mesh_view import MeshScreen, stage_rows  # noqa: E402
+
+
+def _counting(monkeypatch) -> list[int | None]:
+    """Every replay of the frame (pictures, histories, the state before a probed draw)."""
+    calls: list[int | None] = []
+    real = capture_mod.replay
+
+    def counted(cap, until=None, **kw):
+        calls.append(until)
+        return real(cap, until, **kw)
+
+    monkeypatch.setattr(capture_mod, "replay", counted)
+    monkeypatch.setattr("tui.app.replay", counted)
+    capture_mod._BEFORE.clear()                   # no state kept from an earlier test's draw
+    return calls
+
+
+def test_a_second_pixel_of_the_same_draw_is_traced_without_replaying_the_frame(cap33, monkeypatch):
+    calls = _counting(monkeypatch)
+
+    async def run() -> None:
+        async with _started(cap33, "3.3") as (app, pilot, frame):
+            assert calls == [39]                              # the picture after the last draw
+            for x, y in ((32, 24), (30, 20)):                 # two pixels of the sphere
+                app.pick(x, y)
+                await _until(pilot, lambda: isinstance(app.screen, TraceScreen), "the trace")
+                assert app.screen.title_text.startswith(f"pixel ({x}, {y})  event 39")
+                assert "traced in" in app.screen.title_text and "traced in" in app.status_text
+                await pilot.press("escape")
+            # the first trace replayed up to the draw (its state before it is kept, no pixel
+            # history: the selected draw touched the pixel); the second ran the draw only
+            assert calls == [39, 38]
+
+    asyncio.run(run())
+
+
+def test_the_picture_cache_shows_the_same_cells_without_a_replay(cap33, monkeypatch):
+    calls = _counting(monkeypatch)
+
+    async def run() -> None:
+        async with _started(cap33, "3.3") as (app, pilot, frame):
+            first = [_cells(frame, y) for y in range(frame.layout_.rows)]
+            app.select_event(29)
+            await _until(pilot, lambda: app.picture is not None and app.event_id == 29
+                         and not frame.loading, "event 29's picture")
+            assert (app.picture.rgb == target_after(replay(cap33, until=29)).rgb).all()
+            assert "replayed in" in app.status_text
+            app.select_event(39)                              # shown again from the cache
+            assert calls == [39, 29]                          # no third replay
+            assert app.replayed is False and "picture kept (no replay)" in app.status_text
+            await pilot.pause()
+            assert [_cells(frame, y) for y in range(frame.layout_.rows)] == first
+
+    asyncio.run(run())
+
+
+def test_the_mesh_view_of_2_6_lists_its_vertices_and_enter_traces_one(cap26):
+    mesh = mesh_table(cap26, 23)
+
+    async def run() -> None:
+        async with _started(cap26, "2.6") as (app, pilot, frame):
+            await pilot.press("m")
+            await _until(pilot, lambda: isinstance(app.screen, MeshScreen), "the mesh view")
+            table = app.screen.query_one("#mesh", DataTable)
+            names, rows = stage_rows(mesh.vs)
+            assert table.row_count == 3 and [str(c.label) for c in table.columns.values()] == names
+            for r in range(3):
+                cells = [str(c) for c in table.get_row_at(r)]
+                assert cells == rows[r]
+                assert cells[names.index("clip")] == fmt(mesh.vs.clip[r])
+                assert cells[names.index("screen")] == fmt(mesh.vs.screen[r])
+            assert fmt(mesh.vs.screen[1]) == "(48, 24, 0, 1)"           # the triangle's apex
+            await pilot.press("g")                                    # no GS in 2.6
+            assert "no geometry shader" in app.screen.message
+            await pilot.press("down", "enter")
+            await _until(pilot, lambda: isinstance(app.screen, TraceScreen), "the vertex trace")
+            ts = app.screen
+            assert ts.title_text.startswith("vertex 1 instance 0  event 23")
+            tr = ts.trace
+            for k, v in tr.outputs.items():                           # bit for bit the mesh's row
+                want = mesh.vs.columns[f"out.{k}"][1]
+                assert np.array_equal(np.asarray(v)[0], want), k
+            assert any(s.writes for s in tr.steps)
+            await pilot.press("colon", *"1+1", "enter")                # watches work the same
+            var = ts.query_one("#vars")
+            assert any(str(var.get_row_at(i)[0]) == "watch: 1+1" for i in range(var.row_count))
+            await pilot.press("escape")
+            assert isinstance(app.screen, MeshScreen) and "traced in" in app.screen.message
+
+    asyncio.run(run())
+
+
+def test_2_7s_gs_rows_open_a_primitive_trace_with_its_appends():
+    cap = _load_capture("2.7", "64x48")
+    mesh = mesh_table(cap, 25)
+
+    async def run() -> None:
+        async with _started(cap, "2.7") as (app, pilot, frame):
+            assert app.event_id == 25
+            await pilot.press("m")
+            await _until(pilot, lambda: isinstance(app.screen, MeshScreen), "the mesh view")
+            ms = app.screen
+            await pilot.press("g")
+            table = ms.query_one("#mesh", DataTable)
+            assert ms.stage == "gs" and table.row_count == mesh.gs.rows == 18
+            names = [str(c.label) for c in table.columns.values()]
+            row = 7                                                   # a vertex of primitive 1
+            assert str(table.get_row_at(row)[names.index("primitive")]) == str(mesh.gs.columns["primitive"][row])
+            table.move_cursor(row=row)
+            await pilot.press("enter")
+            await _until(pilot, lambda: isinstance(app.screen, TraceScreen), "the primitive trace")
+            ts = app.screen
+            prim = int(mesh.gs.columns["primitive"][row])
+            assert ts.title_text.startswith(f"primitive {prim} instance 0  event 25")
+            appends = [s for s in ts.trace.steps if s.kind == "append"]
+            assert len(appends) == 6                                  # the thick line's two triangles
+            ts.show(appends[0].index)
+            vals = ts.query_one("#values")
+            assert str(vals.get_row_at(vals.row_count - 1)[0]) == "(append)"
+            # the vertices it emitted are the mesh's GS rows of this primitive, in order
+            rows = np.flatnonzero(mesh.gs.columns["primitive"] == prim)
+            assert np.array_equal(np.asarray(ts.trace.outputs["position"]), mesh.gs.columns["out.SV_POSITION"][rows])
+
+    asyncio.run(run())
+
+
+def test_the_mesh_of_an_event_that_is_no_draw_is_refused_in_words(cap26):
+    async def run() -> None:
+        async with _started(cap26, "2.6") as (app, pilot, frame):
+            app.select_event(0)
+            await _until(pilot, lambda: app.event_id == 0 and not frame.loading, "event 0")
+            await pilot.press("m")
+            assert "not a draw: select a Draw* event for its mesh" in app.status_text
+            assert not isinstance(app.screen, MeshScreen)
+
+    asyncio.run(run())

@@ -179,8 +179,10 @@ class DebuggerApp(App):
         self.select_event(draws[-1] if draws else len(cap.events) - 1)
 
     def on_data_table_row_highlighted(self, event: DataTable.RowHighlighted) -> None:
-        table = event.data_table          # only the student's moves (not filling the table) replay
-        if table.id == "events" and table.has_focus and self.capture is not None and event.row_key.value is not None:
+        table = event.data_table          # only the student's moves (not filling the table) replay:
+        stale = event.cursor_row != table.cursor_row     # the table's first row, highlighted while filling
+        if (table.id == "events" and table.has_focus and not stale and self.capture is not None
+                and event.row_key.value is not None):
             ev = int(event.row_key.value)
             if ev != self.event_id:
                 self.select_event(ev)
@@ -231,6 +233,7 @@ class DebuggerApp(App):
             self._focus_frame = False
             self.call_after_refresh(frame.focus)
         self._pixel_status(*frame.cursor)
+        self.call_after_refresh(lambda: self._pixel_status(*frame.cursor))   # the panel's scale, once sized
 
     # ---------------------------------------------------------------- picking
     def on_frame_view_moved(self, message: FrameView.Moved) -> None:
