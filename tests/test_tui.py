@@ -464,6 +464,11 @@ def test_2_7s_gs_rows_open_a_primitive_trace_with_its_appends():
             ts.show(appends[0].index)
             vals = ts.query_one("#values")
             assert str(vals.get_row_at(vals.row_count - 1)[0]) == "(append)"
+            shown = str(vals.get_row_at(vals.row_count - 1)[2])      # the emitted vertex
+            assert f"position: {fmt(appends[0].value['m_position'][0])}" in shown
+            var = ts.query_one("#vars")
+            cells = {str(var.get_row_at(i)[0]): str(var.get_row_at(i)[1]) for i in range(var.row_count)}
+            assert cells["ThickLineStream"] == "(StreamCollector)"       # the stream, not a Python repr
             # the vertices it emitted are the mesh's GS rows of this primitive, in order
             rows = np.flatnonzero(mesh.gs.columns["primitive"] == prim)
             assert np.array_equal(np.asarray(ts.trace.outputs["position"]), mesh.gs.columns["out.SV_POSITION"][rows])

@@ -31,6 +31,8 @@ def fmt(v: Any) -> str:
     if isinstance(v, dict):
         return "{" + ", ".join(f"{k[2:] if k.startswith('m_') else k}: {fmt(x)}" for k, x in v.items()) + "}"
     a = np.asarray(v)
+    if a.dtype == object:                 # a GS's output stream object: its kind, not its repr
+        return f"({type(v).__name__})"
     if a.ndim == 0:
         x = a.item()
         return f"{x:.4g}" if isinstance(x, float) else str(x)
