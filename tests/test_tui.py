@@ -486,3 +486,29 @@ def test_the_mesh_of_an_event_that_is_no_draw_is_refused_in_words(cap26):
             assert not isinstance(app.screen, MeshScreen)
 
     asyncio.run(run())
+
+
+def test_the_mesh_view_of_3_3s_sphere_pages_its_4800_vertices(cap33):
+    from tui.mesh_view import PAGE
+
+    mesh = mesh_table(cap33, 39)
+
+    async def run() -> None:
+        async with _started(cap33, "3.3") as (app, pilot, frame):
+            await pilot.press("m")
+            await _until(pilot, lambda: isinstance(app.screen, MeshScreen), "the mesh view")
+            ms = app.screen
+            table = ms.query_one("#mesh", DataTable)
+            assert mesh.vs.rows == 4800 and table.row_count == PAGE
+            await pilot.press("right_square_bracket")
+            assert ms.start == PAGE and table.row_count == PAGE
+            names, rows = stage_rows(mesh.vs)
+            assert [str(c) for c in table.get_row_at(0)] == rows[PAGE]
+            await pilot.press("enter")                               # row 500 of the table
+            await _until(pilot, lambda: isinstance(app.screen, TraceScreen), "the vertex trace")
+            vert = int(mesh.vs.columns["vertex"][PAGE])
+            assert app.screen.title_text.startswith(f"vertex {vert} instance 0  event 39")
+            for k, v in app.screen.trace.outputs.items():
+                assert np.array_equal(np.asarray(v)[0], mesh.vs.columns[f"out.{k}"][PAGE]), k
+
+    asyncio.run(run())

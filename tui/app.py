@@ -39,7 +39,7 @@ from hlslpy.debug.vertex import MeshTable, mesh_table, trace_primitive, trace_ve
 from .frame import Picture, target_after
 from .frame_view import FrameView
 from .history_view import HistoryScreen
-from .mesh_view import MeshScreen
+from .mesh_view import MeshScreen, mesh_cells
 from .trace_view import TraceScreen, fmt
 
 #: hlslpy's compiler and pipeline are not thread-safe, and a superseded worker's thread runs on
@@ -334,12 +334,17 @@ class DebuggerApp(App):
             return
         self.set_status(f"mesh of event {ev.id} ...")
         event_id = ev.id
-        self._background("mesh", lambda: mesh_table(self.capture, event_id), self._mesh_shown, self._trace_failed)
 
-    def _mesh_shown(self, mesh: MeshTable) -> None:
+        def job() -> tuple[MeshTable, dict[str, Any]]:
+            mesh = mesh_table(self.capture, event_id)
+            return mesh, mesh_cells(mesh)
+
+        self._background("mesh", job, lambda res: self._mesh_shown(*res), self._trace_failed)
+
+    def _mesh_shown(self, mesh: MeshTable, cells: dict[str, Any]) -> None:
         ev = self.capture.events[mesh.event]
         self.last_took = f"mesh in {self.took:.2f} s"
-        self.mesh_screen = MeshScreen(mesh, f"event {ev.id} {call_label(ev.name, ev.args)}")
+        self.mesh_screen = MeshScreen(mesh, f"event {ev.id} {call_label(ev.name, ev.args)}", cells)
         self.mesh_screen.note(self.last_took)
         self.set_status(f"mesh of event {ev.id}{self.timing}")
         self.push_screen(self.mesh_screen)
