@@ -401,14 +401,19 @@ def test_the_picture_cache_shows_the_same_cells_without_a_replay(cap33, monkeypa
     asyncio.run(run())
 
 
+async def _mesh_view(app, pilot) -> tuple[MeshScreen, DataTable]:
+    """``m`` on the selected draw: the mesh view once it is shown, and its table."""
+    await pilot.press("m")
+    await _until(pilot, lambda: isinstance(app.screen, MeshScreen), "the mesh view")
+    return app.screen, app.screen.query_one("#mesh", DataTable)
+
+
 def test_the_mesh_view_of_2_6_lists_its_vertices_and_enter_traces_one(cap26):
     mesh = mesh_table(cap26, 23)
 
     async def run() -> None:
         async with _started(cap26, "2.6") as (app, pilot, frame):
-            await pilot.press("m")
-            await _until(pilot, lambda: isinstance(app.screen, MeshScreen), "the mesh view")
-            table = app.screen.query_one("#mesh", DataTable)
+            ms, table = await _mesh_view(app, pilot)
             names, rows = stage_rows(mesh.vs)
             assert table.row_count == 3 and [str(c.label) for c in table.columns.values()] == names
             for r in range(3):
@@ -444,11 +449,8 @@ def test_2_7s_gs_rows_open_a_primitive_trace_with_its_appends():
     async def run() -> None:
         async with _started(cap, "2.7") as (app, pilot, frame):
             assert app.event_id == 25
-            await pilot.press("m")
-            await _until(pilot, lambda: isinstance(app.screen, MeshScreen), "the mesh view")
-            ms = app.screen
+            ms, table = await _mesh_view(app, pilot)
             await pilot.press("g")
-            table = ms.query_one("#mesh", DataTable)
             assert ms.stage == "gs" and table.row_count == mesh.gs.rows == 18
             names = [str(c.label) for c in table.columns.values()]
             row = 7                                                   # a vertex of primitive 1
@@ -495,10 +497,7 @@ def test_the_mesh_view_of_3_3s_sphere_pages_its_4800_vertices(cap33):
 
     async def run() -> None:
         async with _started(cap33, "3.3") as (app, pilot, frame):
-            await pilot.press("m")
-            await _until(pilot, lambda: isinstance(app.screen, MeshScreen), "the mesh view")
-            ms = app.screen
-            table = ms.query_one("#mesh", DataTable)
+            ms, table = await _mesh_view(app, pilot)
             assert mesh.vs.rows == 4800 and table.row_count == PAGE
             await pilot.press("right_square_bracket")
             assert ms.start == PAGE and table.row_count == PAGE
