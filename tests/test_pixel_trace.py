@@ -127,3 +127,62 @@ def test_footprints_resolved_in_batches_equal_those_resolved_one_read_at_a_time(
     monkeypatch.setattr(FP, "resolve", lambda rs: [real([r]) for r in rs])
     assert reads() == batched
     assert '"probes": 1' in batched and any(f'"probes": {p}' in batched for p in range(2, 9))
+
+
+class _Quads:
+    """A pixel probe that keeps each rasterized quad's pixels, coverage and primitive."""
+
+    def __init__(self) -> None:
+        self.quads: list[tuple[np.ndarray, np.ndarray, np.ndarray, int]] = []
+
+    def record(self, stage, fr, inputs, covered) -> None:
+        xs, ys = np.asarray(fr.x).reshape(-1, 4), np.asarray(fr.y).reshape(-1, 4)
+        cov = np.asarray(covered).reshape(-1, 4)
+        self.quads += [(xs[q], ys[q], cov[q], int(p)) for q, p in enumerate(np.asarray(fr.prim))]
+
+
+def _lanes(tr, lanes: list[int]) -> list:
+    """Every recorded value of the trace at the given lanes of its quad."""
+    at = lambda v: [v[i] for i in lanes] if isinstance(v, list) else v           # noqa: E731
+    return [(s["line"], at(s["active"]), [(w["name"], at(w["after"])) for w in s["writes"]])
+            for s in tr.to_json()["steps"]] + [{k: np.asarray(v)[lanes].tolist() for k, v in tr.outputs.items()}]
+
+
+# D3D11.3 16.13: a helper lane runs the shader for its quad's derivatives, its outputs discarded
+@pytest.mark.parametrize("lid", ["2.6", "3.3"])
+def test_a_pixel_that_is_only_a_helper_of_a_quad_gets_that_quads_trace_marked_not_covered(lid):
+    cap, draw = _lesson(lid)
+    probe = _Quads()
+    probe_draw(cap, draw, probe, "tests")
+    xs, ys, cov, prim = next(q for q in probe.quads if q[2].any() and not q[2].all())   # a triangle's edge
+    lane = int(np.argmin(cov))
+    helper = next(f for f in P.trace_pixel(cap, draw, int(xs[lane]), int(ys[lane])).fragments
+                  if f.primitive == prim and not f.covered)
+    assert helper.lane == lane and helper.outcome is None and helper.survived is None
+    assert helper.trace is not None and helper.trace.lane == lane
+    lanes = [int(i) for i in np.flatnonzero(cov)]
+    other = lanes[0]
+    covered = next(f for f in P.trace_pixel(cap, draw, int(xs[other]), int(ys[other])).fragments
+                   if f.primitive == prim and f.covered)
+    assert covered.lane == other and covered.outcome is not None and covered.trace is not None
+    assert _lanes(helper.trace, lanes) == _lanes(covered.trace, lanes)
+    assert len(helper.trace.steps) > 1
+
+
+@pytest.mark.parametrize("lid", ["2.10", "3.3"])
+def test_hidden_surface_removal_keeps_every_quad_at_the_pixel_helpers_included(monkeypatch, lid):
+    """16.12.2: skipping invocations must change nothing observable, the debugger's included:
+    at pixels that are helper lanes of some quad, the fragments, traces and outcomes equal those
+    of the draw run without hidden-surface removal (it skipped quads whose covered lanes were
+    all hidden, losing their helper lanes at the pixel)."""
+    from hlslpy.pipeline import draw as D
+
+    cap, draw = _lesson(lid)
+    probe = _Quads()
+    probe_draw(cap, draw, probe, "tests")
+    pix = sorted({(int(xs[i]), int(ys[i])) for xs, ys, cov, _ in probe.quads if cov.any()
+                  for i in np.flatnonzero(~cov)})[::25]
+    on = [_dump(P.trace_pixel(cap, draw, x, y)) for x, y in pix]
+    monkeypatch.setattr(D._Visibility, "create", staticmethod(lambda *a: None))
+    assert [_dump(P.trace_pixel(cap, draw, x, y)) for x, y in pix] == on
+    assert sum('"covered": false' in d and '"trace"' in d for d in on) > 5

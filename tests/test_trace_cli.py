@@ -132,6 +132,23 @@ def test_lane_option_shows_a_helper_lanes_values(phong, capsys):
     assert mine != theirs and f"N = {mine}" in out
 
 
+def test_a_fragment_where_the_pixel_is_a_helper_is_printed_with_its_steps(phong, capsys):
+    """(188, 280) is only a helper lane of a triangle's quad: the fragment is listed as "helper:
+    not covered", with no output-merger outcome (16.13: a helper writes nothing) and the steps
+    as the pixel's lane computed them."""
+    path, cap, draw = phong
+    frags = trace_pixel(cap, draw, 188, 280).fragments
+    k, helper = next((k, f) for k, f in enumerate(frags) if not f.covered)
+    assert helper.outcome is None and helper.trace is not None
+    assert main(["trace", path, "--pixel", "188,280"]) == 0
+    out = capsys.readouterr().out
+    head = f"fragment {k}: primitive {helper.primitive}, lane {helper.lane} of its quad (helper: not covered)"
+    assert head + "\n" in out
+    step = next(s for s in helper.trace.steps if s.line == 18)
+    mine = format_value(_lane(step.writes[0].after, helper.lane))
+    assert f"N = {mine}" in out.split(head)[1].split("fragment ")[0]
+
+
 def test_lane_outside_the_quad_is_a_usage_error(capsys):
     with pytest.raises(SystemExit) as e:
         main(["trace", "2.6", "--pixel", "3,3", "--lane", "4"])

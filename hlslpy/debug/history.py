@@ -374,9 +374,9 @@ class _DrawRecorder:
         return np.where(at, self._order + np.arange(at.size), -1)
 
     def pinned(self, fr: Any, cov: np.ndarray) -> np.ndarray:
-        """The covered lanes at the pixel: hidden-surface removal must shade them."""
-        at = (np.asarray(fr.x) == self.x) & (np.asarray(fr.y) == self.y)
-        return at.reshape(-1) & cov
+        """The lanes at the pixel, covered or helpers: hidden-surface removal must shade their
+        quads, so every quad a draw without it runs at the pixel is seen (16.12.2)."""
+        return ((np.asarray(fr.x) == self.x) & (np.asarray(fr.y) == self.y)).reshape(-1)
 
     def _split(self, pf: Any) -> np.ndarray:
         return (pf.x == self.x) & (pf.y == self.y)

@@ -6,7 +6,9 @@ rasterizer produced for its 4 lanes (in rasterization order: primitive order), a
 quads with the traced shader variant; their outputs go on through the draw's output merger, so
 the shader runs once per question (``PixelProbe.shade``; a shader with UAVs runs in the draw
 and its quads are traced afterwards).  Each result is a ShaderTrace of the quad,
-with ``lane`` the pixel's lane, so the debugger shows the pixel and its helper lanes.  The same
+with ``lane`` the pixel's lane, so the debugger shows the pixel and its helper lanes; quads
+where the pixel itself is a helper lane (its primitive covers another pixel of the 2x2 quad)
+are traced too (``Fragment.covered`` False).  The same
 draw runs with the pixel history's recorder (hlslpy.debug.history), so every fragment also
 says what the output merger did with it (``outcome``: depth/stencil tests, blend, written).
 """
@@ -25,7 +27,11 @@ from .trace import ShaderTrace, trace_run
 
 @dataclass
 class Fragment:
-    """One pixel-shader invocation at the traced pixel (a quad and the pixel's lane in it)."""
+    """One pixel-shader invocation at the traced pixel (a quad and the pixel's lane in it).
+
+    ``covered`` False: the primitive covers other pixels of the quad only, and the pixel's lane
+    is a helper, run for the quad's derivatives; its outputs are discarded (D3D11.3 16.13), so
+    ``outcome`` is None, but its trace shows what it computed."""
 
     primitive: int
     lane: int
@@ -74,18 +80,17 @@ class PixelProbe:
 
     def shade(self, stage: Any, inputs: dict[str, Any], n: int) -> dict[str, Any]:
         """The pixel shader's outputs for the chunk record() just saw, for the draw to merge:
-        the quads covered at the pixel run traced (their traces are the fragments'), the others
-        untraced together.  A quad's results depend on its own 4 lanes only (derivatives are
+        the quads at the pixel (covered there or with the pixel a helper lane) run traced (their
+        traces are the fragments'), the others untraced together.  A quad's results depend on its own 4 lanes only (derivatives are
         within the quad, 16.8), so these are the bits a whole-chunk run gives."""
         from ..shader import _concat
 
         parts, order = [], []
         for q, f in self._chunk:
-            if f.covered:
-                f.trace = trace_run(self.shader, f.inputs, quads=True, lane=f.lane, constants=None,
-                                    resources=self.resources, cbuffer_data=self.cbuffer_data)
-                parts.append(f.trace.outputs)
-                order.append(np.arange(4 * q, 4 * q + 4))
+            f.trace = trace_run(self.shader, f.inputs, quads=True, lane=f.lane, constants=None,
+                                resources=self.resources, cbuffer_data=self.cbuffer_data)
+            parts.append(f.trace.outputs)
+            order.append(np.arange(4 * q, 4 * q + 4))
         rest = np.setdiff1d(np.arange(n), np.concatenate(order)) if order else np.arange(n)
         if len(rest):
             sub = {k: (np.asarray(v)[rest] if np.ndim(v) and np.shape(v)[0] == n else v) for k, v in inputs.items()}
@@ -123,7 +128,7 @@ def trace_pixel(capture: Capture, event_id: int, x: int, y: int) -> PixelTrace:
         for f, ln in zip(probe.fragments, recorder.lanes, strict=True):
             f.outcome = ln.outcome
     for f in probe.fragments:
-        if f.covered and f.trace is None:           # a PS with UAVs: the draw ran it untraced
+        if f.trace is None:                         # a PS with UAVs: the draw ran it untraced
             f.trace = trace_run(probe.shader, f.inputs, quads=True, lane=f.lane,
                                 constants=None, resources=probe.resources, cbuffer_data=probe.cbuffer_data)
     return PixelTrace(event_id, int(x), int(y), probe.fragments)

@@ -1182,8 +1182,9 @@ class _Visibility:
 
     def visible(self, fr: Fragments, cov: np.ndarray, width: int,
                 pinned: np.ndarray | None = None) -> tuple[Fragments, np.ndarray]:
-        """The quads that hold a surviving fragment, and their lanes' coverage; ``pinned``
-        lanes (the pixel history's pixel) are kept whatever their fate."""
+        """The quads that hold a surviving fragment, and their lanes' coverage; the quads of
+        ``pinned`` lanes (the traced pixel, helper lanes too) are kept whatever their fate, a
+        covered pinned lane staying covered."""
         keep = cov.copy()
         if self.mode == "never":
             keep[:] = False
@@ -1206,7 +1207,7 @@ class _Visibility:
                     z = np.ascontiguousarray(fr.z).reshape(-1)[idx]
                     zq = prepare_depth(z, ds.format, self.state.min_depth, self.state.max_depth)
                     keep[idx] = self.state.depth_stencil.depth_func.apply(zq, ds.depth[y, x])
-                return self._select(fr, keep if pinned is None else keep | pinned)
+                return self._select(fr, keep, pinned, cov)
             if self.mode in ("min", "max", "static"):
                 ds = self.ds
                 assert ds is not None
@@ -1228,7 +1229,7 @@ class _Visibility:
                 idx = idx[pick[pix] == order]
             keep[:] = False
             keep[idx] = True
-        return self._select(fr, keep if pinned is None else keep | pinned)
+        return self._select(fr, keep, pinned, cov)
 
     @staticmethod
     def _no_overdraw(fr: Fragments, keep: np.ndarray) -> bool:
@@ -1245,8 +1246,13 @@ class _Visibility:
         return one_per_pixel(slots)
 
     @staticmethod
-    def _select(fr: Fragments, keep: np.ndarray) -> tuple[Fragments, np.ndarray]:
-        quads = keep.view(np.uint32) != 0                # a quad's 4 lanes as one word
+    def _select(fr: Fragments, keep: np.ndarray, pinned: np.ndarray | None = None,
+                cov: np.ndarray | None = None) -> tuple[Fragments, np.ndarray]:
+        held = keep
+        if pinned is not None and cov is not None:
+            held = keep | pinned
+            keep = keep | (pinned & cov)                 # a pinned helper lane stays a helper
+        quads = held.view(np.uint32) != 0                # a quad's 4 lanes as one word
         if quads.all():
             return fr, keep
         return fr.take(quads), keep.reshape(-1, 4)[quads].reshape(-1)
