@@ -3,7 +3,8 @@
 Run by hand:  python benchmarks/bench_shaders.py [--lanes 1000000]
 Blinn-Phong pixel shader (Appendix 2) and FXAA (Appendix 10, on a 1000x1000 synthetic image),
 each at 1,000,000 lanes (median of 3 runs, after one warm-up run that builds the module), and
-the same module run one lane at a time for a sample of lanes (the speed-up is the ratio).
+the same module run one lane at a time for a sample of lanes (the speed-up is the ratio), and
+the traced variant on one quad (the minimum of 10 runs).
 """
 
 from __future__ import annotations
@@ -22,14 +23,16 @@ from hlslpy.runtime.sampling import TextureData
 L = Path(__file__).resolve().parent.parent / "tutorials" / "book" / "listings"
 
 
-def timed(fn, repeat: int = 3) -> float:
+def timed(fn, repeat: int = 3, best: bool = False) -> float:
+    """Seconds of one run of fn after a warm-up: the median of ``repeat`` runs, or the minimum
+    (``best``: the least disturbed figure of a short run on a shared machine)."""
     fn()
     ts = []
     for _ in range(repeat):
         t = time.perf_counter()
         fn()
         ts.append(time.perf_counter() - t)
-    return statistics.median(ts)
+    return min(ts) if best else statistics.median(ts)
 
 
 def phong_inputs(n: int) -> dict:
@@ -86,11 +89,11 @@ def main() -> None:
     from hlslpy.debug.trace import trace_run
     sh = hlslpy.compile(L / "app2_ps_phong.hlsl")
     quad = phong_inputs(4)
-    tp = timed(lambda: trace_run(sh, quad), 5)
+    tp = timed(lambda: trace_run(sh, quad), 10, best=True)
     sh = hlslpy.compile(L / "app10_ps_fxaa.hlsl")
     q4 = {kk: v[:4] for kk, v in inp.items()}
-    tf = timed(lambda: trace_run(sh, q4, constants=consts, resources=res, quads=True), 5)
-    print(f"traced run of one quad: Blinn-Phong {tp * 1000:.1f} ms, FXAA {tf * 1000:.1f} ms")
+    tf = timed(lambda: trace_run(sh, q4, constants=consts, resources=res, quads=True), 10, best=True)
+    print(f"traced run of one quad (minimum of 10 runs): Blinn-Phong {tp * 1000:.1f} ms, FXAA {tf * 1000:.1f} ms")
     print(f"{'shader':28s} {'lanes':>9s} {'seconds':>8s} {'Mlanes/s':>9s} {'speed-up vs 1 lane (1 quad for FXAA)':>38s}")
     for name, lanes, secs, rate, speed in rows:
         print(f"{name:28s} {lanes:9d} {secs:8.3f} {rate / 1e6:9.2f} {speed:30.0f}x")
