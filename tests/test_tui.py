@@ -168,6 +168,9 @@ def test_a_160x120_frame_at_2_1_and_zoomed_1_1():
 
     async def run() -> None:
         async with _started(cap, "3.3", size=(130, 40)) as (app, pilot, frame):
+            # the layout and the status line follow once the panel has its size
+            await _until(pilot, lambda: frame.layout_ is not None and frame.layout_.k == 2
+                         and "1:2 (z: zoom 1:1)" in app.status_text, "the 1:2 layout")
             rgb = app.picture.rgb
             assert frame.layout_.k == 2 and (frame.layout_.cols, frame.layout_.rows) == (80, 30)
             _assert_cells_show(frame, rgb)

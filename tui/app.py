@@ -294,11 +294,12 @@ class DebuggerApp(App):
             return
         ev = self.capture.events[pt.event]
         title = f"pixel ({pt.x}, {pt.y})  event {ev.id} {call_label(ev.name, ev.args)}"
-        outcomes = [f"primitive {f.primitive}: {f.outcome.outcome}" if f.outcome else f"primitive {f.primitive}"
-                    for f in frags]
+        outcomes = [f"primitive {f.primitive}: {f.outcome.outcome}" if f.outcome
+                    else f"primitive {f.primitive}: helper lane (not covered; writes nothing)" if not f.covered
+                    else f"primitive {f.primitive}" for f in frags]
         # the fragment the picture shows: the last one written (else the last one)
         shown = max((k for k, f in enumerate(frags) if f.outcome is not None and f.outcome.outcome == "written"),
-                    default=len(frags) - 1)
+                    default=max((k for k, f in enumerate(frags) if f.covered), default=len(frags) - 1))
         self.last_took = f"traced in {self.took:.2f} s"
         self.trace_screen = TraceScreen([f.trace for f in frags], f"{title}  {self.last_took}", outcomes,
                                         start=shown)
