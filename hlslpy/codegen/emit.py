@@ -867,8 +867,7 @@ class Emitter:
                 self.w(f"{i} = {self.ex(obj.index)}")
                 acode = self.lvalue_read(arr)
                 key = field_key(target.name)
-                own = (", True" if self.fn is not None and isinstance(arr, ast.Name)
-                       and isinstance(arr.symbol, VarSymbol) and arr.symbol.uid in self.fn.private else "")
+                own = self._own_arg(arr)
                 leaf = (f"R.put_index(c, {acode}[{key!r}], {i}, {val}, {'m' if masked else 'None'}, "
                         f"{tinfo_code(tinfo(t))}{own})")
                 self._store(arr, f"{{**{acode}, {key!r}: {leaf}}}", masked=False)
@@ -907,8 +906,7 @@ class Emitter:
             ocode = self.lvalue_read(obj)
             mm = "m" if masked else "None"
             if isinstance(ot, T.ArrayType):
-                own = (", True" if self.fn is not None and isinstance(obj, ast.Name)
-                       and isinstance(obj.symbol, VarSymbol) and obj.symbol.uid in self.fn.private else "")
+                own = self._own_arg(obj)
                 self._store(obj, f"R.put_index(c, {ocode}, {i}, {val}, {mm}, {tinfo_code(tinfo(ot.element))}{own})",
                             masked=False)
             elif isinstance(ot, T.VectorType):
@@ -919,6 +917,13 @@ class Emitter:
                 raise CodegenError("cannot assign through this index", target.span)
             return
         raise CodegenError("this expression cannot be assigned", target.span)
+
+    def _own_arg(self, arr: ast.Expr) -> str:
+        """``", True"`` (put_index updates in place) when ``arr`` names a private array
+        variable of this function (see _private_arrays), else nothing."""
+        private = (self.fn is not None and isinstance(arr, ast.Name) and isinstance(arr.symbol, VarSymbol)
+                   and arr.symbol.uid in self.fn.private)
+        return ", True" if private else ""
 
     def lvalue_read(self, e: ast.Expr) -> str:
         """Read an l-value's current value into a temporary (its sub-expressions evaluated once)."""

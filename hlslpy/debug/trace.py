@@ -220,10 +220,7 @@ class ShaderTrace:
         src = "\n".join(em.const_lines + lines) + "\n"
         ns = runtime_namespace()
         exec(compile(src, "<hlslpy watch>", "exec"), ns)  # noqa: S102 - sealed like shader modules
-        n = len(np.asarray(self.steps[0].active)) if self.steps else 1
-        c = Context(n=n)
-        from ..codegen.invoke import bind_globals
-        bind_globals(c, prog, self.shader.module, self._constants, self._resources, self._cbuffer_data)
+        c = self._bound(len(np.asarray(self.steps[0].active)) if self.steps else 1)
         local = {em.var(sym): values[name] for name, sym in by_name.items()}
         fn = ns["watch"]
         fn.__globals__.update(local)
@@ -233,27 +230,27 @@ class ShaderTrace:
     _resources: dict[str, Any] | None = None
     _cbuffer_data: dict[str, bytes] | None = None
 
-    def _bound(self) -> Any:
-        """The globals the traced run saw: cbuffer members decoded through fxc's packing from
-        the bound buffers' bytes, uniforms and resource views (the same binding as the run)."""
+    def _bound(self, n: int = 1) -> Context:
+        """A context of ``n`` lanes with the globals the traced run saw: cbuffer members decoded
+        through fxc's packing from the bound buffers' bytes, uniforms and resource views."""
         from ..codegen.invoke import bind_globals
 
-        c = Context(n=1)
+        c = Context(n=n)
         bind_globals(c, self.shader.program, self.shader.module, self._constants, self._resources,
                      self._cbuffer_data)
-        return c.g
+        return c
 
     def constants(self) -> dict[str, dict[str, Any]]:
         """The bound constants by constant buffer and member (``{"cbPerFrame": {"light": ...}}``),
         each value as the shader reads it (numpy, the member's shape)."""
-        g = self._bound()
+        g = self._bound().g
         return {cb.name: {m.name: g.get(f"g_{m.name}") for m in cb.members}
                 for cb in self.shader.program.cbuffers}
 
     def resources(self) -> dict[str, Any]:
         """The resources and samplers the shader declares, by name, with what was bound to each
         (a view, a sampler state, or an unbound marker)."""
-        g = self._bound()
+        g = self._bound().g
         return {v.name: g.get(f"g_{v.name}") for v in self.shader.program.globals if v.kind == "resource"}
 
     # ---------------------------------------------------------------- plain data
